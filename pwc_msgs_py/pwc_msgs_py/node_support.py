@@ -1,0 +1,247 @@
+"""What every node shell of the project shares (rclpy imported inside functions).
+
+A node is written like this::
+
+    PARAMS = datum_specs() + (
+        ParamSpec('leash_distance', 30.0, 'gap setpoint', 'm', min=5.0, max=200.0),
+    )
+
+    class ReferenceGeneratorNode(Node):
+        def __init__(self):
+            super().__init__('reference_generator')
+            self.params = declare_parameters(self, PARAMS, on_change=self._on_params)
+            self.diag = DiagnosticsPublisher(self)
+            ...
+
+    def main(args=None):
+        run_node(ReferenceGeneratorNode, args)
+
+declare_parameters raises ParameterError (one line naming the parameter) on
+a bad start-up value; run_node prints it and exits with code 2, without a
+traceback. At runtime a bad set is rejected with the same reason. run_node
+also turns SIGINT / SIGTERM into a clean exit (code 0) and tolerates a
+second SIGINT during shutdown.
+"""
+from __future__ import annotations
+
+import math
+import os
+import signal
+import sys
+import time
+from typing import Callable, Dict, Iterable, Optional, Sequence
+
+from .params import ParamSpec, ParameterError
+
+_ROS_TYPE_BY_KIND = {
+    'bool': 'PARAMETER_BOOL', 'int': 'PARAMETER_INTEGER', 'float': 'PARAMETER_DOUBLE',
+    'str': 'PARAMETER_STRING', 'float_array': 'PARAMETER_DOUBLE_ARRAY',
+    'int_array': 'PARAMETER_INTEGER_ARRAY', 'str_array': 'PARAMETER_STRING_ARRAY',
+}
+
+
+def _descriptor(spec: ParamSpec):
+    from rcl_interfaces.msg import ParameterDescriptor, FloatingPointRange, IntegerRange
+    d = ParameterDescriptor()
+    d.name = spec.name
+    d.description = spec.full_description
+    d.read_only = not spec.dynamic
+    # Dynamic typing so that '30' in a YAML file is accepted for a float
+    # parameter; the spec's coerce() does the typing and range checks itself.
+    d.dynamic_typing = True
+    if spec.kind in ('float', 'float_array') and spec.min is not None and spec.max is not None:
+        d.additional_constraints = f'range [{spec.min}, {spec.max}]'
+    if spec.kind in ('int', 'int_array') and spec.min is not None and spec.max is not None:
+        r = IntegerRange()
+        r.from_value, r.to_value, r.step = int(spec.min), int(spec.max), 0
+        d.integer_range = [r] if spec.kind == 'int' else []
+    if spec.kind == 'float' and spec.min is not None and spec.max is not None:
+        r = FloatingPointRange()
+        r.from_value, r.to_value, r.step = float(spec.min), float(spec.max), 0.0
+        d.floating_point_range = [r]
+    if spec.choices:
+        d.additional_constraints = 'one of ' + ', '.join(spec.choices)
+    return d
+
+
+class Parameters(dict):
+    """Validated parameter values by name, kept current by the on-set callback."""
+
+    def __getattr__(self, item):
+        try:
+            return self[item.replace('__', '.')]
+        except KeyError as e:
+            raise AttributeError(item) from e
+
+
+def declare_parameters(node, specs: Sequence[ParamSpec],
+                       on_change: Optional[Callable[[Dict[str, object]], Optional[str]]] = None
+                       ) -> Parameters:
+    """Declare every spec on node, validate the values it starts with, install a validator.
+
+    on_change(changed) is called after a valid runtime set with the new values of
+    the parameters that changed; it may return an error text to reject the set.
+    """
+    from rclpy.exceptions import (InvalidParameterTypeException,
+                                  InvalidParameterValueException)
+    from rclpy.parameter import Parameter
+    from rcl_interfaces.msg import SetParametersResult
+
+    values = Parameters()
+    by_name = {s.name: s for s in specs}
+    for spec in specs:
+        try:
+            p = node.declare_parameter(spec.name, spec.default, _descriptor(spec))
+        except (InvalidParameterTypeException, InvalidParameterValueException) as e:
+            raise ParameterError(spec.name, str(e).splitlines()[0]) from None
+        value = p.value
+        if p.type_ == Parameter.Type.NOT_SET:
+            value = spec.default
+        values[spec.name] = spec.coerce(value)
+
+    def _on_set(params):
+        changed = {}
+        for p in params:
+            spec = by_name.get(p.name)
+            if spec is None:
+                continue  # use_sim_time and other rclpy-owned parameters
+            try:
+                changed[p.name] = spec.coerce(p.value)
+            except ParameterError as e:
+                return SetParametersResult(successful=False, reason=str(e))
+        if on_change is not None and changed:
+            err = on_change(changed)
+            if err:
+                return SetParametersResult(successful=False, reason=err)
+        values.update(changed)
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(_on_set)
+    return values
+
+
+class DiagnosticsPublisher:
+    """One DiagnosticStatus per node on /diagnostics, published on a steady 1 Hz timer.
+
+    Counters (rejections, failsafe events) only grow; values are the latest key
+    figures (gap, lead age, mode...). The level and message say the node's health.
+    The timer uses the steady clock so diagnostics flow before /clock starts;
+    the stamp is the node's clock (simulated time under use_sim_time).
+    """
+
+    OK, WARN, ERROR, STALE = 0, 1, 2, 3
+
+    def __init__(self, node, name: Optional[str] = None, period: float = 1.0,
+                 hardware_id: str = 'pwc_virtual_leash'):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.clock import Clock, ClockType
+        from .qos import data_publisher_qos
+        from .topics import DIAGNOSTICS
+        self._node = node
+        self.name = name or f'{node.get_namespace().rstrip("/")}/{node.get_name()}'.lstrip('/')
+        self.hardware_id = hardware_id
+        self.level = self.OK
+        self.message = 'starting'
+        self.counters: Dict[str, int] = {}
+        self.values: Dict[str, object] = {}
+        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS, data_publisher_qos())
+        self._timer = node.create_timer(period, self.publish,
+                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def count(self, key: str, n: int = 1) -> None:
+        self.counters[key] = self.counters.get(key, 0) + n
+
+    def set(self, key: str, value) -> None:
+        self.values[key] = value
+
+    def status(self, level: int, message: str) -> None:
+        self.level, self.message = level, message
+
+    def publish(self) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        st = DiagnosticStatus()
+        st.level = bytes([self.level])
+        st.name = self.name
+        st.message = self.message
+        st.hardware_id = self.hardware_id
+        kv = []
+        for k, v in self.values.items():
+            kv.append(KeyValue(key=k, value=_fmt(v)))
+        for k, v in self.counters.items():
+            kv.append(KeyValue(key=k, value=str(v)))
+        st.values = kv
+        arr = DiagnosticArray()
+        arr.header.stamp = self._node.get_clock().now().to_msg()
+        arr.status = [st]
+        try:
+            self._pub.publish(arr)
+        except Exception:  # shutting down
+            pass
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return 'nan' if math.isnan(v) else f'{v:.4g}'
+    if hasattr(v, 'value') and isinstance(getattr(v, 'value'), str):
+        return v.value  # Enums
+    return str(v)
+
+
+def subscribe_estop(node, callback):
+    """Listen to pwc/estop both transient-local (the contract) and volatile.
+
+    A transient-local reader never matches a volatile writer, so an operator
+    tool with default QoS would go unheard; a volatile reader alone would miss
+    the latched value on start. Two readers hear both; callbacks are idempotent.
+    """
+    from std_msgs.msg import Bool
+    from .qos import latched_qos, volatile_reliable_qos
+    from .topics import ESTOP
+    return (node.create_subscription(Bool, ESTOP, callback, latched_qos()),
+            node.create_subscription(Bool, ESTOP, callback, volatile_reliable_qos()))
+
+
+def now_seconds(node) -> float:
+    """The node's clock (simulated under use_sim_time) in seconds."""
+    return node.get_clock().now().nanoseconds * 1e-9
+
+
+def run_node(factory: Callable[[], object], args=None) -> None:
+    """Init rclpy, build the node, spin until SIGINT/SIGTERM, shut down cleanly, exit."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    exe = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else 'node'
+    if exe in ('-c', '__main__.py'):
+        exe = 'node'
+    code = 0
+    node = None
+    rclpy.init(args=args)
+    try:
+        node = factory()
+        rclpy.spin(node)
+    except ParameterError as e:
+        print(f'{exe}: {e}', file=sys.stderr)
+        code = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 0
+    finally:
+        # A second Ctrl-C during shutdown (launch groups send two) must not
+        # print a traceback.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if node is not None:
+            try:
+                shutdown_hook = getattr(node, 'on_shutdown', None)
+                if shutdown_hook is not None:
+                    shutdown_hook()
+                node.destroy_node()
+            except Exception:
+                pass
+        try:
+            rclpy.try_shutdown()
+        except Exception:
+            pass
+    sys.stdout.flush()
+    sys.stderr.flush()
+    sys.exit(code)
