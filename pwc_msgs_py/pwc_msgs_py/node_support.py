@@ -41,7 +41,7 @@ _ROS_TYPE_BY_KIND = {
 
 
 def _descriptor(spec: ParamSpec):
-    from rcl_interfaces.msg import ParameterDescriptor, FloatingPointRange, IntegerRange
+    from rcl_interfaces.msg import ParameterDescriptor
     d = ParameterDescriptor()
     d.name = spec.name
     d.description = spec.full_description
@@ -49,16 +49,11 @@ def _descriptor(spec: ParamSpec):
     # Dynamic typing so that '30' in a YAML file is accepted for a float
     # parameter; the spec's coerce() does the typing and range checks itself.
     d.dynamic_typing = True
-    if spec.kind in ('float', 'float_array') and spec.min is not None and spec.max is not None:
-        d.additional_constraints = f'range [{spec.min}, {spec.max}]'
-    if spec.kind in ('int', 'int_array') and spec.min is not None and spec.max is not None:
-        r = IntegerRange()
-        r.from_value, r.to_value, r.step = int(spec.min), int(spec.max), 0
-        d.integer_range = [r] if spec.kind == 'int' else []
-    if spec.kind == 'float' and spec.min is not None and spec.max is not None:
-        r = FloatingPointRange()
-        r.from_value, r.to_value, r.step = float(spec.min), float(spec.max), 0.0
-        d.floating_point_range = [r]
+    # Ranges go in additional_constraints, not floating_point_range/integer_range:
+    # rclpy would refuse an out-of-range value with a multi-line reason before the
+    # spec could give its one-line message, and would not accept 30 for 30.0.
+    if spec.min is not None or spec.max is not None:
+        d.additional_constraints = f'range [{spec.min}, {spec.max}]' + (f' {spec.unit}' if spec.unit else '')
     if spec.choices:
         d.additional_constraints = 'one of ' + ', '.join(spec.choices)
     return d

@@ -1,0 +1,33 @@
+# pwc_sim_ros plant: every parameter at its default (see docs/parameters.md).
+plant:
+  ros__parameters:
+    datum_lat: 57.60
+    datum_lon: 11.60
+    initial_pose: [0.0, 0.0, 0.0]
+    initial_speed: 0.0
+    dt: 0.01
+    real_time_factor: 1.0
+    publish_clock: false
+    publish_rate: 50.0
+    fix_rate: 10.0
+    clock_rate: 100.0
+    cmd_timeout: 0.5
+    tick: 0.01
+    waves:
+      model: none
+      height: 0.0
+      period: 6.0
+      direction: 0.0
+      seed: 0
+      spreading_s: 10.0
+      pulse_force: 5000.0
+      reference_height: 1.8
+    current:
+      speed: 0.0
+      direction: 0.0
+      model: relative_velocity
+    steer_limit_deg: 24.0
+    steer_rate_deg: 90.0
+    throttle_time_constant: 0.2
+    capsize_roll_deg: 60.0
+    nozzle_depth: 0.2
