@@ -1,9 +1,10 @@
 """Wave encounter kinematics: frequency, period, phase bookkeeping, sectors.
 
 Pure numpy, no rclpy. Angles in radians, NED yaw (0 = North, clockwise); the
-formulas only use beta - psi in one frame, so ENU callers get gamma_enu = -gamma_ned
-(same |gamma|, same cos gamma, same sector). Shared by the plant and the autopilot
-(moved here from pwc_sim_ros so the autopilot need not import the simulator).
+formulas only use beta - psi taken in one frame, so ENU callers get
+gamma_enu = -gamma_ned (same |gamma|, same cos gamma, same sector). Lives in
+pwc_msgs_py because the plant and the autopilot share it (the autopilot must
+not import the simulator).
 All functions accept scalars or numpy arrays (broadcast).
 
 Angle of attack (thesis sec. 3.3, 5.4.3): ``gamma = beta - psi``, wrapped to
@@ -102,7 +103,8 @@ def encounter_period(u, period, angle_of_attack, v=0.0, g: float = GRAVITY):
     """Encounter period T_e = 2 pi / omega_e [s]; ``inf`` when omega_e ~ 0."""
     we = np.asarray(encounter_frequency(u, period, angle_of_attack, v, g), dtype=float)
     with np.errstate(divide='ignore'):
-        te = np.where(we / (2.0 * math.pi) < MIN_ENCOUNTER_HZ, np.inf, 2.0 * math.pi / np.maximum(we, 1e-300))
+        te = np.where(we / (2.0 * math.pi) < MIN_ENCOUNTER_HZ, np.inf,
+                      2.0 * math.pi / np.maximum(we, 1e-300))
     return float(te) if te.ndim == 0 else te
 
 
@@ -123,12 +125,14 @@ SECTOR_BOUNDS_DEG = (15.0, 75.0, 120.0, 150.0)
 def encounter_sector_index(angle_of_attack):
     """Vectorised sector classification: int array of EncounterSector values."""
     folded = np.degrees(np.abs(wrap_angle(np.asarray(angle_of_attack, dtype=float))))
+    folded = np.round(folded, 9)    # radians(120) must land in the bow sector, not 119.99999999
     return np.searchsorted(np.asarray(SECTOR_BOUNDS_DEG), folded, side='right').astype(np.int64)
 
 
 def classify_encounter(angle_of_attack):
     """Sea sector of an angle of attack gamma [rad] (sec. 4.2.2, head 150-180 deg).
 
+    |gamma| is folded to [0, 180] deg (both sides of the craft alike).
     Scalar in -> ``EncounterSector``; array in -> int array of sector values
     (compare with ``EncounterSector.HEAD`` etc., it is an IntEnum).
     """
@@ -149,11 +153,13 @@ class EncounterPhase:
     in [0, 1); r = 0 at the moment a wave hits. T_e is replaced (and t_c, r_c
     stored) only when the new value differs by more than ``change_threshold``
     (1 %, sec. 5.4.3) from the one in use, so r is continuous at t_c.
+    ``initial_phase`` is r at the first update (0: a wave hits then, as eq. 72
+    at t = 0).
 
     Internally the encounter frequency f = 1/T_e [Hz] is stored, so T_e ->
     infinity (craft riding with the wave) is f = 0 and the phase freezes.
     An unwrapped phase is kept as well, so hits are counted even when a step
-    spans more than one encounter period.
+    spans more than one encounter period (``new_hits``).
     """
 
     def __init__(self, n: int, change_threshold: float = 0.01, initial_phase=0.0):
@@ -167,7 +173,6 @@ class EncounterPhase:
         self.new_hits = np.zeros(self.n, dtype=np.int64)
         self._started = False
 
-    # -- state ---------------------------------------------------------------
     @property
     def r(self) -> np.ndarray:
         """Current phase r in [0, 1), shape (n,)."""
@@ -186,8 +191,7 @@ class EncounterPhase:
     @property
     def encounter_period(self) -> np.ndarray:
         """T_e in use [s], ``inf`` where frozen."""
-        with np.errstate(divide='ignore'):
-            return np.where(self._f > 0.0, 1.0 / np.maximum(self._f, 1e-300), np.inf)
+        return np.where(self._f > 0.0, 1.0 / np.maximum(self._f, 1e-300), np.inf)
 
     @property
     def frozen(self) -> np.ndarray:
@@ -195,10 +199,9 @@ class EncounterPhase:
 
     @property
     def cycles(self) -> np.ndarray:
-        """Unwrapped phase [cycles] (number of encounter periods since start)."""
+        """Unwrapped phase [cycles] (encounter periods since the start)."""
         return self._p.copy()
 
-    # -- update --------------------------------------------------------------
     def update(self, t: float, encounter_frequency) -> np.ndarray:
         """Advance to time ``t`` [s] with the current omega_e [rad/s] (n,). Returns r."""
         f_new = np.broadcast_to(np.asarray(encounter_frequency, dtype=float), (self.n,)) / (2.0 * math.pi)
@@ -218,6 +221,5 @@ class EncounterPhase:
         self.t_c = np.where(changed, t, self.t_c)
         self._f = np.where(changed, f_new, self._f)
         self._p = self._p_c + (t - self.t_c) * self._f
-        self.new_hits = (np.floor(self._p) - np.floor(prev)).astype(np.int64)
-        self.new_hits = np.maximum(self.new_hits, 0)
+        self.new_hits = np.maximum((np.floor(self._p) - np.floor(prev)).astype(np.int64), 0)
         return self.r

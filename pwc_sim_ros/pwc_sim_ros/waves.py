@@ -1,0 +1,361 @@
+"""Wave disturbance models for the plant: the thesis's pulse model and an irregular sea.
+
+Pure numpy, no rclpy. Frames: NED world, FRD body (Fossen), as the plant.
+Interface used by the plant (vectorised over a batch of n craft):
+
+- ``update(t, eta, nu) -> tau_ext`` with eta, nu of shape (n, 6)
+  (eta = [north, east, down, phi, theta, psi], nu = [u, v, w, p, q, r]);
+  returns the body-frame generalised force (n, 6) [N, N m], to be held
+  constant (zero-order hold) over the integration step. Call once per step.
+- ``elevation(t, north, east) -> (m,)`` sea-surface elevation, positive UP [m].
+
+Per-craft diagnostics after each update: ``phase`` (encounter phase r in
+[0, 1), 0 when a wave hits; the ``sea/wave_phase`` topic), ``encounter_period``
+[s], ``angle_of_attack`` [rad], ``hit`` (bool), ``hits_by_sector`` (dict
+EncounterSector -> (n,) int counts).
+
+Sign conventions (NED/FRD): Z is positive down, so an upward force is
+negative Z; theta > 0 is bow up; phi > 0 is starboard side down.
+"""
+from __future__ import annotations
+
+import enum
+import math
+
+import numpy as np
+
+from pwc_msgs_py.frames import wrap_angle
+
+from pwc_msgs_py.encounter import (GRAVITY, EncounterPhase, EncounterSector, encounter_period as _encounter_period,
+                        encounter_sector_index, signed_encounter_frequency, wave_frequency)
+
+# Craft constants of the thesis (Table 2, eq. 65-66); constructor defaults.
+RHO_WATER = 1014.0          # kg/m^3
+CRAFT_MASS = 348.0          # kg
+CRAFT_LENGTH = 3.35         # m
+CRAFT_BEAM = 1.5            # m (B = 2 b, b = 0.75)
+WATERPLANE_AREA = CRAFT_BEAM * CRAFT_LENGTH   # A_wp = 2 b L [m^2]
+GM_T = 0.625                # transverse metacentric height [m]
+GM_L = 3.47                 # longitudinal metacentric height [m]
+
+N_SECTORS = len(EncounterSector)
+
+
+class _WaveBase:
+    """Shared per-craft bookkeeping (hits per sector, diagnostics)."""
+
+    def __init__(self, n: int, height: float, period: float, direction: float):
+        self.n = int(n)
+        self.height = float(height)
+        self.period = float(period)
+        self.direction = float(direction)
+        self.angle_of_attack = np.zeros(self.n)
+        self.hit = np.zeros(self.n, dtype=bool)
+        self.hit_counts = np.zeros((self.n, N_SECTORS), dtype=np.int64)
+        self._rows = np.arange(self.n)
+
+    @property
+    def hits_by_sector(self) -> dict:
+        """Hits counted per sea sector: {EncounterSector: (n,) int array}."""
+        return {s: self.hit_counts[:, int(s)].copy() for s in EncounterSector}
+
+    @property
+    def sector(self) -> np.ndarray:
+        """Current sea sector of each craft (int values of EncounterSector)."""
+        return encounter_sector_index(self.angle_of_attack)
+
+    def _count(self, new_hits):
+        if np.any(new_hits):
+            np.add.at(self.hit_counts, (self._rows, encounter_sector_index(self.angle_of_attack)), new_hits)
+
+
+class PulseWaves(_WaveBase):
+    """The thesis's pulse wave model (sec. 3.3, 5.4.3, eq. 71-73, 99 corrected).
+
+    During the first ``pulse_fraction`` (1/10) of every encounter period the
+    wave pushes the craft UP with a vertical force V acting at the point of the
+    hull the wave arrives at, ``lever`` (0.5 m) from the CG towards the side
+    the waves come from. In FRD, with gamma = beta - psi the direction the
+    waves travel relative to the bow, that point is -l (cos gamma, sin gamma)
+    and the force (0, 0, -V), so
+
+        Z = -V,   K = V l sin(gamma),   M = -V l cos(gamma).
+
+    Head sea (gamma = pi): M = +V l, bow up (theta > 0). Waves arriving on the
+    starboard beam (travelling to port, gamma = -pi/2): K = -V l, the craft
+    rolls to port (phi < 0). Following sea (gamma = 0): M = -V l, stern up.
+
+    Deviations from the thesis (docs/deviations.md):
+    - Eq. 99 prints [0, 0, V, V l cos(gamma - pi), V l sin(gamma - pi), 0],
+      which puts the head-on moment into roll and gives a downward Z in NED;
+      the text (sec. 3.3, Figs. 13-14) is implemented instead, as above.
+    - ``scale_with_height``: V = pulse_force * height / reference_height (so a
+      flat sea gives nothing). The thesis used a constant 5000 N; the default
+      reference height 1.8 m (wave amplitude 0.9 m, the thesis's lower bound
+      of rough water, sec. 4.2.2, where its wave strategies apply) keeps 5000 N
+      for the seas the thesis designed for. ``scale_with_height=False`` gives the
+      thesis's constant V (zero still when height == 0).
+    - ``horizontal_fraction`` (default 0, as sec. 5.4.3) adds a horizontal push
+      h V in the propagation direction (the "lesser horizontal component" of
+      sec. 3.3).
+    - Encounter frequency with omega_0 = 2 pi / T and sway included (encounter.py).
+    - No pulse while the phase is frozen (encounter frequency ~ 0).
+
+    ``direction``: propagation direction beta as NED yaw [rad] (the plant node
+    converts from the ENU ``waves.direction``). ``height``: wave height Hs [m].
+    ``period``: wave period T [s].
+    """
+
+    def __init__(self, n: int, height: float, period: float, direction: float,
+                 pulse_force: float = 5000.0, lever: float = 0.5, pulse_fraction: float = 0.1,
+                 change_threshold: float = 0.01, scale_with_height: bool = True,
+                 reference_height: float = 1.8, horizontal_fraction: float = 0.0,
+                 initial_phase=0.0, g: float = GRAVITY):
+        super().__init__(n, height, period, direction)
+        if period <= 0.0:
+            raise ValueError('wave period must be positive')
+        self.lever = float(lever)
+        self.pulse_fraction = float(pulse_fraction)
+        self.horizontal_fraction = float(horizontal_fraction)
+        self.g = float(g)
+        if self.height <= 0.0:
+            self.vertical_force = 0.0
+        elif scale_with_height:
+            self.vertical_force = float(pulse_force) * self.height / float(reference_height)
+        else:
+            self.vertical_force = float(pulse_force)
+        self._phase = EncounterPhase(self.n, change_threshold, initial_phase)
+        self._omega0 = wave_frequency(self.period)
+        self._k = self._omega0 ** 2 / self.g
+        self._tau = np.zeros((self.n, 6))
+
+    @property
+    def phase(self) -> np.ndarray:
+        return self._phase.r
+
+    @property
+    def encounter_period(self) -> np.ndarray:
+        return self._phase.encounter_period
+
+    @property
+    def encounter_phase(self) -> EncounterPhase:
+        return self._phase
+
+    def update(self, t: float, eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        gamma = wrap_angle(self.direction - eta[:, 5])
+        self.angle_of_attack = gamma
+        omega_e = np.abs(signed_encounter_frequency(nu[:, 0], self.period, gamma, nu[:, 1], self.g))
+        r = self._phase.update(t, omega_e)
+        self.hit = (r < self.pulse_fraction) & ~self._phase.frozen & (self.vertical_force > 0.0)
+        self._count(np.where(self.vertical_force > 0.0, self._phase.new_hits, 0))
+        v = np.where(self.hit, self.vertical_force, 0.0)
+        tau = self._tau
+        tau[:, 0] = self.horizontal_fraction * v * np.cos(gamma)
+        tau[:, 1] = self.horizontal_fraction * v * np.sin(gamma)
+        tau[:, 2] = -v
+        tau[:, 3] = v * self.lever * np.sin(gamma)
+        tau[:, 4] = -v * self.lever * np.cos(gamma)
+        return tau.copy()
+
+    def elevation(self, t: float, north, east) -> np.ndarray:
+        """Regular sinusoid of amplitude height/2 travelling along ``direction`` (eq. 69).
+
+        Not tied to the pulse bookkeeping (which is time-based, as the thesis's);
+        for the plant's jet-ventilation check only.
+        """
+        north = np.asarray(north, dtype=float)
+        east = np.asarray(east, dtype=float)
+        x = north * math.cos(self.direction) + east * math.sin(self.direction)
+        return 0.5 * self.height * np.cos(self._omega0 * t - self._k * x)
+
+
+class WaveSpectrum(enum.Enum):
+    JONSWAP = 'jonswap'
+    PIERSON_MOSKOWITZ = 'pierson_moskowitz'
+
+
+def wave_spectrum(omega, height: float, peak_period: float,
+                  spectrum: WaveSpectrum = WaveSpectrum.JONSWAP, gamma: float = 3.3):
+    """One-sided wave spectrum S(omega) [m^2 s / rad] for Hs and Tp (DNV-RP-C205 3.5.5).
+
+    Pierson-Moskowitz: S = 5/16 Hs^2 wp^4 w^-5 exp(-5/4 (w/wp)^-4);
+    JONSWAP: A_gamma S_PM gamma^exp(-(w - wp)^2 / (2 sigma^2 wp^2)),
+    A_gamma = 1 - 0.287 ln(gamma), sigma = 0.07 (w <= wp) or 0.09.
+    Its zeroth moment m0 is Hs^2 / 16 (within ~1 % for 1 <= gamma <= 7).
+    """
+    w = np.asarray(omega, dtype=float)
+    wp = 2.0 * math.pi / peak_period
+    with np.errstate(divide='ignore', over='ignore', invalid='ignore'):
+        s_pm = 5.0 / 16.0 * height ** 2 * wp ** 4 * w ** -5.0 * np.exp(-1.25 * (w / wp) ** -4.0)
+    s_pm = np.where(w > 0.0, s_pm, 0.0)
+    if WaveSpectrum(spectrum) is WaveSpectrum.PIERSON_MOSKOWITZ or gamma == 1.0:
+        return s_pm
+    sigma = np.where(w <= wp, 0.07, 0.09)
+    peak = gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
+    return (1.0 - 0.287 * math.log(gamma)) * s_pm * peak
+
+
+def sample_spreading(rng: np.random.Generator, size: int, s: float | None) -> np.ndarray:
+    """Directions [rad] relative to the mean from D(th) ~ cos^(2s)(th / 2), |th| < pi.
+
+    ``s`` None or inf: long-crested (all zero).
+    """
+    if s is None or not np.isfinite(s):
+        return np.zeros(size)
+    grid = np.linspace(-math.pi, math.pi, 4001)
+    pdf = np.abs(np.cos(grid / 2.0)) ** (2.0 * s)
+    cdf = np.concatenate(([0.0], np.cumsum(0.5 * (pdf[1:] + pdf[:-1]) * np.diff(grid))))
+    cdf /= cdf[-1]
+    return np.interp(rng.uniform(0.0, 1.0, size), cdf, grid)
+
+
+class IrregularWaves(_WaveBase):
+    """Irregular short-crested sea: seeded random-phase superposition (thesis sec. 7.3.1, 8).
+
+    The sea surface is zeta(t, x) = sum_i a_i cos(w_i t - k_i . x + phi_i) with
+    ``n_components`` frequencies, one per equal-width band of
+    [omega_range[0] wp, omega_range[1] wp] at a random point in the band,
+    amplitudes a_i = sqrt(2 S(w_i) dw) from the JONSWAP / Pierson-Moskowitz
+    spectrum, the discrete sum rescaled so sum a_i^2 / 2 = Hs^2 / 16 exactly,
+    deep-water wave numbers k_i = w_i^2 / g, directions drawn from a cos-2s
+    spread about ``direction`` (one direction per frequency: no phase locking),
+    random phases. The band holding wp is set to exactly wp and the mean
+    direction (the "peak component", whose crests define the phase and hits).
+    Everything is drawn from ``np.random.default_rng(seed)``: same seed, same sea.
+
+    Forces (long-wave limit, craft much shorter than the waves): Froude-Krylov /
+    hydrostatic forces relative to the local surface, averaged over a
+    rectangular waterplane L x B (each component weighted by
+    sinc(k_x L / 2) sinc(k_y B / 2), which removes waves shorter than the hull):
+
+        Z = -rho g A_wp zeta                 (surface above rest -> upward force)
+        K = -m g GM_T * dzeta/dy_body        (surface rising to starboard -> roll to port)
+        M = +m g GM_L * dzeta/dx_body        (surface rising ahead -> bow up)
+        X = -c_h m g dzeta/dx_body,  Y = -c_h m g dzeta/dy_body
+                                             (Froude-Krylov horizontal force, surfing)
+
+    with m g = rho g Vol, Vol = m / rho. The plant's own restoring forces act
+    on z, phi, theta about the calm surface; together they restore towards
+    the local surface. No radiation, diffraction or second-order drift.
+
+    Phase and hits: r is the phase of the peak component at the craft, so r = 0
+    when one of its crests passes the CG; r runs forward in time whatever the
+    sign of the encounter frequency (when the craft overtakes the waves, r is
+    taken from the other side). ``hit`` is True for the step in which a crest
+    passed. ``encounter_period`` is eq. 71 (corrected) at the peak period.
+    """
+
+    def __init__(self, n: int, height: float, peak_period: float, direction: float,
+                 spectrum=WaveSpectrum.JONSWAP, gamma: float = 3.3, spreading_s: float | None = 10.0,
+                 n_components: int = 80, seed: int = 0, omega_range=(0.5, 4.0),
+                 rho: float = RHO_WATER, g: float = GRAVITY, mass: float = CRAFT_MASS,
+                 waterplane_area: float = WATERPLANE_AREA, length: float = CRAFT_LENGTH,
+                 beam: float = CRAFT_BEAM, gm_t: float = GM_T, gm_l: float = GM_L,
+                 horizontal_coefficient: float = 1.0, hull_averaging: bool = True):
+        super().__init__(n, height, peak_period, direction)
+        if peak_period <= 0.0:
+            raise ValueError('peak period must be positive')
+        self.spectrum = WaveSpectrum(spectrum)
+        self.gamma = float(gamma)
+        self.spreading_s = spreading_s
+        self.g = float(g)
+        self.rho = float(rho)
+        self.mass = float(mass)
+        self.heave_stiffness = self.rho * self.g * float(waterplane_area)    # rho g A_wp [N/m]
+        self.roll_stiffness = self.mass * self.g * float(gm_t)               # rho g Vol GM_T [N m/rad]
+        self.pitch_stiffness = self.mass * self.g * float(gm_l)              # rho g Vol GM_L
+        self.horizontal_gain = float(horizontal_coefficient) * self.mass * self.g
+        self.length = float(length)
+        self.beam = float(beam)
+        self.hull_averaging = bool(hull_averaging)
+
+        rng = np.random.default_rng(seed)
+        k_n = int(n_components)
+        wp = 2.0 * math.pi / self.period
+        lo, hi = omega_range[0] * wp, omega_range[1] * wp
+        dw = (hi - lo) / k_n
+        edges = lo + dw * np.arange(k_n)
+        omega = edges + dw * rng.uniform(0.0, 1.0, k_n)
+        self.peak_index = int(min(max(int((wp - lo) // dw), 0), k_n - 1))
+        omega[self.peak_index] = wp
+        spread = sample_spreading(rng, k_n, spreading_s)
+        spread[self.peak_index] = 0.0
+        phases = rng.uniform(0.0, 2.0 * math.pi, k_n)
+        phases[self.peak_index] = 0.0   # crest of the peak component at the origin at t = 0
+        amp = np.sqrt(2.0 * wave_spectrum(omega, 1.0, self.period, self.spectrum, self.gamma) * dw)
+        m0 = 0.5 * np.sum(amp ** 2)
+        amp *= (max(self.height, 0.0) / 4.0) / math.sqrt(m0) if m0 > 0 else 0.0
+        self.omega = omega
+        self.amplitude = amp
+        self.wave_number = omega ** 2 / self.g
+        self.component_direction = wrap_angle(self.direction + spread)
+        self.phase_offset = phases
+        self._kn = self.wave_number * np.cos(self.component_direction)
+        self._ke = self.wave_number * np.sin(self.component_direction)
+
+        self._started = False
+        self._cycles = np.zeros(self.n)
+        self._sense = np.ones(self.n)
+        self.phase = np.zeros(self.n)
+        self.encounter_period = np.full(self.n, self.period)
+        self._tau = np.zeros((self.n, 6))
+
+    @property
+    def variance(self) -> float:
+        """Variance of the simulated surface, sum a_i^2 / 2 [m^2] (= Hs^2 / 16)."""
+        return float(0.5 * np.sum(self.amplitude ** 2))
+
+    def _arg(self, t, north, east):
+        return (self.omega * t - np.multiply.outer(north, self._kn)
+                - np.multiply.outer(east, self._ke) + self.phase_offset)
+
+    def elevation(self, t: float, north, east) -> np.ndarray:
+        """Sea-surface elevation [m], positive up, at NED points (north, east)."""
+        north = np.asarray(north, dtype=float)
+        east = np.asarray(east, dtype=float)
+        return np.cos(self._arg(t, north, east)) @ self.amplitude
+
+    def update(self, t: float, eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        north, east, psi = eta[:, 0], eta[:, 1], eta[:, 5]
+        arg = self._arg(t, north, east)                       # (n, K)
+        rel = self.component_direction[None, :] - psi[:, None]
+        kx = self.wave_number * np.cos(rel)
+        ky = self.wave_number * np.sin(rel)
+        a = np.broadcast_to(self.amplitude, arg.shape)
+        if self.hull_averaging:
+            a = a * (np.sinc(kx * (self.length / (2.0 * math.pi)))
+                     * np.sinc(ky * (self.beam / (2.0 * math.pi))))
+        c, s = np.cos(arg), np.sin(arg)
+        zeta = np.sum(a * c, axis=1)
+        slope_x = np.sum(a * kx * s, axis=1)                  # d zeta / d x_body
+        slope_y = np.sum(a * ky * s, axis=1)                  # d zeta / d y_body (starboard)
+        tau = self._tau
+        tau[:, 0] = -self.horizontal_gain * slope_x
+        tau[:, 1] = -self.horizontal_gain * slope_y
+        tau[:, 2] = -self.heave_stiffness * zeta
+        tau[:, 3] = -self.roll_stiffness * slope_y
+        tau[:, 4] = self.pitch_stiffness * slope_x
+        tau[:, 5] = 0.0
+
+        # encounter phase of the peak component, and hits (crest passing the CG)
+        gamma = wrap_angle(self.direction - psi)
+        self.angle_of_attack = gamma
+        w_signed = signed_encounter_frequency(nu[:, 0], self.period, gamma, nu[:, 1], self.g)
+        self.encounter_period = _encounter_period(nu[:, 0], self.period, gamma, nu[:, 1], self.g)
+        self.encounter_period = np.broadcast_to(self.encounter_period, (self.n,)).astype(float)
+        cycles = arg[:, self.peak_index] / (2.0 * math.pi)
+        moving = np.abs(w_signed) > 2.0 * math.pi * 1e-3
+        self._sense = np.where(moving, np.sign(w_signed), self._sense)
+        if not self._started:
+            self._started = True
+            prev = cycles - 1e-9 * self._sense
+        else:
+            prev = self._cycles
+        new_hits = np.abs(np.floor(cycles) - np.floor(prev)).astype(np.int64)
+        self._cycles = cycles
+        self.hit = new_hits > 0
+        if self.height > 0.0:
+            self._count(new_hits)
+        r = np.mod(self._sense * cycles, 1.0)
+        self.phase = np.where(r >= 1.0, 0.0, r)
+        return tau.copy()
