@@ -1,0 +1,250 @@
+"""Constant-velocity Kalman filter of the lead boat in the local ENU frame.
+
+Pure numpy. State [x, y, vx, vy] (m, m/s, ENU ``map``). Process model: white
+acceleration of spectral density ``accel_noise^2`` (continuous-time CV model,
+discretised exactly). Position measurements use the fix covariance when given
+(ENU, m^2), else ``position_noise`` (1-sigma, m). Velocity measurements (from
+lead/velocity or the lead/odom twist) use ``velocity_noise``.
+
+Robustness:
+- Out of sequence: a measurement not newer than the last accepted one is
+  rejected (OUT_OF_ORDER); the filter never runs backwards.
+- Chi-square Mahalanobis gate on every update (2 degrees of freedom, gate
+  probability ``gate_probability``; threshold -2 ln(1 - p)): a jump no boat can
+  make is rejected (GATE) and counted, the estimate is unchanged.
+- Recovery: if ``gate_reinit_count`` consecutive position measurements are all
+  gated out but are consistent with each other (each step implies a speed
+  below ``max_lead_speed``), the filter itself is what is wrong (it diverged,
+  or the lead really jumped, e.g. a GNSS re-convergence), so it re-initialises
+  on them. Isolated outliers, or a stream of scattered ones, never do.
+- Course over ground is frozen while the speed is below
+  ``course_speed_threshold`` or below ``course_sigma_factor`` times its own
+  1-sigma uncertainty (a stopped lead seen through 1.5 m GNSS noise has a
+  noisy velocity estimate of some tenths of a m/s whose direction is random),
+  so a stopped or drifting lead does not spin the follower round; released
+  again above 1.2 times that threshold.
+- ``lost`` once ``lead_timeout`` passes without an accepted measurement.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import List, Optional, Tuple
+
+import numpy as np
+
+from pwc_msgs_py.frames import wrap_angle
+
+
+class UpdateResult(enum.Enum):
+    INITIALISED = 'initialised'
+    ACCEPTED = 'accepted'
+    REINITIALISED = 'reinitialised'
+    REJECTED_GATE = 'rejected_gate'
+    REJECTED_OUT_OF_ORDER = 'rejected_out_of_order'
+    IGNORED_NOT_INITIALISED = 'ignored_not_initialised'   # velocity before any position
+
+    @property
+    def accepted(self) -> bool:
+        return self in (UpdateResult.INITIALISED, UpdateResult.ACCEPTED, UpdateResult.REINITIALISED)
+
+
+@dataclass(frozen=True)
+class LeadFilterParams:
+    accel_noise: float = 0.3             # accel_noise: process noise, white acceleration 1-sigma [m/s^2], [0.01, 10]
+    position_noise: float = 1.5          # position_noise: fix noise when no covariance comes with it [m], [0.05, 50]
+    min_position_noise: float = 0.1      # min_position_noise: floor on the fix noise [m], [0.01, 10]
+    velocity_noise: float = 0.5          # velocity_noise: noise of a velocity measurement [m/s], [0.01, 10]
+    initial_velocity_sigma: float = 5.0  # initial_velocity_sigma: velocity 1-sigma at initialisation [m/s], [0.1, 50]
+    gate_probability: float = 0.9999     # gate_probability: chi-square gate probability (2 dof) [-], [0.9, 0.9999999]
+    gate_reinit_count: int = 4           # gate_reinit_count: consecutive consistent gate rejections -> re-init [-], [2, 100]
+    max_lead_speed: float = 25.0         # max_lead_speed: fastest credible lead speed [m/s], [1, 100]
+    course_speed_threshold: float = 0.5  # course_speed_threshold: course frozen below this speed [m/s], [0, 5]
+    course_sigma_factor: float = 2.5     # course_sigma_factor: course frozen below this many speed sigmas [-], [0, 10]
+    lead_timeout: float = 3.0            # lead_timeout: no accepted measurement for this long -> lost [s], [0.1, 60]
+
+    @property
+    def gate_threshold(self) -> float:
+        return -2.0 * math.log(1.0 - self.gate_probability)
+
+
+@dataclass(frozen=True)
+class LeadEstimate:
+    t: float                  # time the estimate is predicted to [s]
+    x: float                  # ENU east [m]
+    y: float                  # ENU north [m]
+    vx: float                 # [m/s]
+    vy: float                 # [m/s]
+    speed: float              # speed over ground [m/s]
+    course: float             # course over ground, ENU yaw [rad] (frozen below the threshold)
+    covariance: Tuple[Tuple[float, ...], ...]   # 4x4 of [x, y, vx, vy]
+    age: float                # time since the last accepted measurement [s]
+    lost: bool
+    course_frozen: bool
+
+
+class LeadFilter:
+    """CV Kalman filter with gate, out-of-sequence rejection and re-initialisation."""
+
+    def __init__(self, params: LeadFilterParams = LeadFilterParams()):
+        self.params = params
+        self.reset()
+
+    def reset(self) -> None:
+        self.x: Optional[np.ndarray] = None
+        self.P: Optional[np.ndarray] = None
+        self.t: Optional[float] = None            # time of the state
+        self.last_accepted: Optional[float] = None
+        self._gated: List[Tuple[float, float, float, float]] = []   # (t, x, y, sigma)
+        self._course: Optional[float] = None
+        self._frozen = True
+        self.gate_rejections = 0
+        self.reinitialisations = 0
+
+    @property
+    def initialised(self) -> bool:
+        return self.x is not None
+
+    # -- model ---------------------------------------------------------------
+    def _transition(self, dt: float) -> Tuple[np.ndarray, np.ndarray]:
+        F = np.eye(4)
+        F[0, 2] = F[1, 3] = dt
+        q = self.params.accel_noise ** 2
+        Q = np.zeros((4, 4))
+        Q[0, 0] = Q[1, 1] = q * dt ** 3 / 3.0
+        Q[0, 2] = Q[2, 0] = Q[1, 3] = Q[3, 1] = q * dt ** 2 / 2.0
+        Q[2, 2] = Q[3, 3] = q * dt
+        return F, Q
+
+    def _predicted(self, t: float) -> Tuple[np.ndarray, np.ndarray]:
+        dt = max(t - self.t, 0.0)
+        F, Q = self._transition(dt)
+        return F @ self.x, F @ self.P @ F.T + Q
+
+    def _position_cov(self, covariance) -> np.ndarray:
+        p = self.params
+        floor = p.min_position_noise ** 2
+        if covariance is None:
+            return np.eye(2) * p.position_noise ** 2
+        R = np.array([[covariance[0][0], covariance[0][1]], [covariance[1][0], covariance[1][1]]], dtype=float)
+        R = 0.5 * (R + R.T)
+        if R[0, 0] <= 0.0 and R[1, 1] <= 0.0:
+            return np.eye(2) * p.position_noise ** 2
+        R[0, 0] = max(R[0, 0], floor)
+        R[1, 1] = max(R[1, 1], floor)
+        return R
+
+    def _init(self, t: float, px: float, py: float, R: np.ndarray, v=None) -> None:
+        s = self.params.initial_velocity_sigma ** 2
+        self.x = np.array([px, py, 0.0, 0.0] if v is None else [px, py, v[0], v[1]], dtype=float)
+        self.P = np.zeros((4, 4))
+        self.P[:2, :2] = R
+        self.P[2, 2] = self.P[3, 3] = s if v is None else max(self.params.velocity_noise ** 2, 0.25)
+        self.t = t
+        self.last_accepted = t
+        self._gated.clear()
+        self._update_course()
+
+    def _kalman(self, t: float, z: np.ndarray, H: np.ndarray, R: np.ndarray) -> bool:
+        xp, Pp = self._predicted(t)
+        nu = z - H @ xp
+        S = H @ Pp @ H.T + R
+        d2 = float(nu @ np.linalg.solve(S, nu))
+        if not math.isfinite(d2) or d2 > self.params.gate_threshold:
+            return False
+        K = Pp @ H.T @ np.linalg.inv(S)
+        self.x = xp + K @ nu
+        I_KH = np.eye(4) - K @ H
+        self.P = I_KH @ Pp @ I_KH.T + K @ R @ K.T     # Joseph form
+        self.t = t
+        self.last_accepted = t
+        return True
+
+    def _course_threshold(self, P: np.ndarray) -> float:
+        sigma = math.sqrt(max(0.5 * (P[2, 2] + P[3, 3]), 0.0))
+        return max(self.params.course_speed_threshold, self.params.course_sigma_factor * sigma)
+
+    def _update_course(self) -> None:
+        speed = math.hypot(self.x[2], self.x[3])
+        thr = self._course_threshold(self.P)
+        if speed >= (1.2 * thr if self._frozen else thr) and speed > 0.0:
+            self._course = math.atan2(self.x[3], self.x[2])
+            self._frozen = False
+        else:
+            self._frozen = True
+
+    # -- updates -------------------------------------------------------------
+    def update_position(self, t: float, px: float, py: float, covariance=None) -> UpdateResult:
+        """Position fix at time t [s], ENU [m]; covariance 2x2 [m^2] or None."""
+        R = self._position_cov(covariance)
+        if self.x is None:
+            self._init(t, px, py, R)
+            return UpdateResult.INITIALISED
+        if self.last_accepted is not None and t <= self.last_accepted:
+            return UpdateResult.REJECTED_OUT_OF_ORDER
+        H = np.zeros((2, 4))
+        H[0, 0] = H[1, 1] = 1.0
+        if self._kalman(t, np.array([px, py]), H, R):
+            self._gated.clear()
+            self._update_course()
+            return UpdateResult.ACCEPTED
+        self.gate_rejections += 1
+        sigma = math.sqrt(max(R[0, 0], R[1, 1]))
+        self._gated.append((t, px, py, sigma))
+        if self._gated_consistent():
+            pts = self._gated
+            dt = pts[-1][0] - pts[0][0]
+            v = ((pts[-1][1] - pts[0][1]) / dt, (pts[-1][2] - pts[0][2]) / dt) if dt > 0 else None
+            self._init(t, px, py, R, v)
+            self.reinitialisations += 1
+            return UpdateResult.REINITIALISED
+        return UpdateResult.REJECTED_GATE
+
+    def _gated_consistent(self) -> bool:
+        p = self.params
+        pts = self._gated[-p.gate_reinit_count:]
+        self._gated[:] = pts
+        if len(pts) < p.gate_reinit_count:
+            return False
+        for (t0, x0, y0, s0), (t1, x1, y1, s1) in zip(pts, pts[1:]):
+            if math.hypot(x1 - x0, y1 - y0) > p.max_lead_speed * (t1 - t0) + 3.0 * (s0 + s1):
+                return False
+        return True
+
+    def update_velocity(self, t: float, vx: float, vy: float, noise: Optional[float] = None) -> UpdateResult:
+        """Velocity over ground at time t [s], ENU [m/s]."""
+        if self.x is None:
+            return UpdateResult.IGNORED_NOT_INITIALISED
+        if t < self.t:
+            return UpdateResult.REJECTED_OUT_OF_ORDER
+        H = np.zeros((2, 4))
+        H[0, 2] = H[1, 3] = 1.0
+        s = self.params.velocity_noise if noise is None else noise
+        last = self.last_accepted
+        if self._kalman(t, np.array([vx, vy]), H, np.eye(2) * s * s):
+            self.last_accepted = max(last, t) if last is not None else t
+            self._update_course()
+            return UpdateResult.ACCEPTED
+        self.gate_rejections += 1
+        return UpdateResult.REJECTED_GATE
+
+    # -- output --------------------------------------------------------------
+    def estimate(self, t: float) -> Optional[LeadEstimate]:
+        """The state predicted to time t [s] (not stored), or None before the first fix."""
+        if self.x is None:
+            return None
+        xp, Pp = self._predicted(t)
+        speed = math.hypot(xp[2], xp[3])
+        thr = self._course_threshold(Pp)
+        frozen = self._frozen if speed < 1.2 * thr else False
+        if not frozen and speed >= thr and speed > 0.0:
+            course = math.atan2(xp[3], xp[2])
+        else:
+            course = self._course if self._course is not None else 0.0
+            frozen = True
+        age = t - self.last_accepted
+        return LeadEstimate(t=t, x=float(xp[0]), y=float(xp[1]), vx=float(xp[2]), vy=float(xp[3]),
+                            speed=speed, course=wrap_angle(course),
+                            covariance=tuple(tuple(float(v) for v in row) for row in Pp),
+                            age=age, lost=age > self.params.lead_timeout, course_frozen=frozen)

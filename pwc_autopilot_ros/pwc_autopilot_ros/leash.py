@@ -1,0 +1,116 @@
+"""The virtual leash: speed reference from the gap along the lead's track.
+
+    gap = s_lead - s_craft                       (arc lengths along the breadcrumbs)
+    v   = v_lead_along + clip(k_gap (gap - leash_distance), -dv_max, +dv_max)
+
+then, in this order:
+- beyond ``leash_max``: catch up at ``speed_max``;
+- closing-speed (stopping-distance) limit: the craft has no reverse and brakes
+  by drag only, stopping in about ``coast_time_constant * u`` metres (the
+  first-order surge model of Table 5 with zero throttle); the lead may brake
+  at ``lead_decel_assumed`` and stop in v_L^2 / (2 a_L). The speed is limited so
+  that  u * T_coast <= gap - leash_min - stop_margin + v_L^2 / (2 a_L):
+  behind a decelerating lead the craft starts slowing early and stops short of
+  leash_min;
+- rate limited (``speed_rate_up`` / ``speed_rate_down``), within [0, speed_max];
+- hard rule: gap or straight-line distance below ``leash_min`` -> 0 at once
+  (not rate limited), until both are above leash_min + ``leash_min_hysteresis``.
+
+Thesis 5.2 (never closer than 20 m, never further than 50 m); the thesis itself
+used a constant 5 m/s reference with waypoints.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import Optional
+
+
+class LeashState(enum.Enum):
+    FOLLOW = 'follow'
+    CATCH_UP = 'catch_up'
+    STOPPING_LIMIT = 'stopping_limit'
+    TOO_CLOSE = 'too_close'
+
+
+@dataclass(frozen=True)
+class LeashParams:
+    leash_distance: float = 30.0        # leash_distance: gap setpoint [m], [5, 500] (contract)
+    leash_min: float = 20.0             # leash_min: below this gap the speed reference is 0 [m], [1, 500] (contract)
+    leash_max: float = 50.0             # leash_max: beyond this gap: catch up at speed_max [m], [5, 1000] (contract)
+    speed_max: float = 6.0              # speed_max: highest speed reference [m/s], [0.5, 20] (contract)
+    k_gap: float = 0.25                 # k_gap: gap correction gain [1/s], [0, 5]
+    gap_correction_max: float = 1.5     # gap_correction_max: saturation of the gap correction [m/s], [0, 10]
+    speed_rate_up: float = 0.8          # speed_rate_up: max rise of the speed reference [m/s^2], [0.05, 10]
+    speed_rate_down: float = 3.0        # speed_rate_down: max fall of the speed reference [m/s^2], [0.05, 20]
+    coast_time_constant: float = 1.8    # coast_time_constant: stopping distance / speed by drag only [s], [0.1, 20]
+    stop_margin: float = 3.0            # stop_margin: extra distance kept in front of leash_min [m], [0, 50]
+    lead_decel_assumed: float = 1.0     # lead_decel_assumed: lead braking assumed for the stopping limit [m/s^2]
+    leash_min_hysteresis: float = 1.0   # leash_min_hysteresis: resume only above leash_min + this [m], [0, 20]
+
+
+@dataclass(frozen=True)
+class LeashOutput:
+    speed_ref: float       # [m/s], in [0, speed_max]
+    raw: float             # before rate limiting [m/s]
+    gap: float             # [m]
+    state: LeashState
+
+
+class Leash:
+    """Gap -> surge speed reference (see module docstring)."""
+
+    def __init__(self, params: LeashParams = LeashParams()):
+        if not params.leash_min < params.leash_distance < params.leash_max:
+            raise ValueError('leash_min < leash_distance < leash_max is required')
+        self.params = params
+        self.reset()
+
+    def reset(self, initial_speed: float = 0.0) -> None:
+        self.speed_ref = min(max(initial_speed, 0.0), self.params.speed_max)
+        self._last_t: Optional[float] = None
+        self._too_close = False
+
+    def stopping_limit(self, gap: float, lead_speed: float) -> float:
+        """Highest craft speed that can still stop (by drag) before leash_min + stop_margin [m/s]."""
+        p = self.params
+        lead_stop = max(lead_speed, 0.0) ** 2 / (2.0 * p.lead_decel_assumed)
+        room = gap - p.leash_min - p.stop_margin + lead_stop
+        return max(room, 0.0) / p.coast_time_constant
+
+    def step(self, t: float, gap: float, lead_speed_along: float,
+             distance_to_lead: Optional[float] = None) -> LeashOutput:
+        """gap [m] along the track, lead speed along the track [m/s], straight-line distance [m]."""
+        p = self.params
+        dt = 0.0 if self._last_t is None else max(t - self._last_t, 0.0)
+        self._last_t = t
+        closest = gap if distance_to_lead is None else min(gap, distance_to_lead)
+        if self._too_close:
+            self._too_close = closest < p.leash_min + p.leash_min_hysteresis
+        else:
+            self._too_close = closest < p.leash_min
+        if self._too_close or not math.isfinite(gap):
+            self.speed_ref = 0.0
+            return LeashOutput(0.0, 0.0, gap, LeashState.TOO_CLOSE)
+        v_lead = max(lead_speed_along, 0.0)
+        corr = min(max(p.k_gap * (gap - p.leash_distance), -p.gap_correction_max), p.gap_correction_max)
+        raw = v_lead + corr
+        state = LeashState.FOLLOW
+        if gap > p.leash_max:
+            raw = p.speed_max
+            state = LeashState.CATCH_UP
+        stop = self.stopping_limit(gap, v_lead)
+        if stop < raw:
+            raw = stop
+            state = LeashState.STOPPING_LIMIT
+        raw = min(max(raw, 0.0), p.speed_max)
+        if dt > 0.0:
+            up, down = p.speed_rate_up * dt, p.speed_rate_down * dt
+            v = min(max(raw, self.speed_ref - down), self.speed_ref + up)
+        else:
+            v = raw if self._last_t is None else self.speed_ref
+        if state is LeashState.STOPPING_LIMIT:
+            v = min(v, raw)               # the stopping limit is not delayed by the rate limit
+        self.speed_ref = min(max(v, 0.0), p.speed_max)
+        return LeashOutput(self.speed_ref, raw, gap, state)
