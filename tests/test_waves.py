@@ -319,3 +319,22 @@ def test_hull_averaging_only_filters_waves_shorter_than_the_hull():
     assert np.corrcoef(a[:, 2], b[:, 2])[0, 1] > 0.98
     assert np.corrcoef(a[:, 4], b[:, 4])[0, 1] > 0.9
     assert np.std(a[:, 4]) <= np.std(b[:, 4])
+
+
+def test_single_craft_fast_path_agrees_with_batch_path():
+    """PulseWaves / EncounterPhase have a plain-float path for n = 1 (speed); it must give
+    exactly what the vectorised path gives for the same craft."""
+    one = PulseWaves(1, 1.2, 6.0, 0.3)
+    two = PulseWaves(2, 1.2, 6.0, 0.3)
+    eta1, nu1 = np.zeros((1, 6)), np.zeros((1, 6))
+    eta2, nu2 = np.zeros((2, 6)), np.zeros((2, 6))
+    for k in range(3000):
+        t = 0.01 * k
+        psi, u = 0.4 * math.sin(0.05 * t) + (2.0 if t > 15 else 0.0), 4.0 + math.sin(0.3 * t)
+        eta1[0, 5] = eta2[:, 5] = psi
+        nu1[0, 0] = nu2[:, 0] = u
+        tau1, tau2 = one.update(t, eta1, nu1), two.update(t, eta2, nu2)
+        assert np.allclose(tau1[0], tau2[0], atol=1e-9) and np.allclose(tau2[0], tau2[1])
+        assert one.phase[0] == pytest.approx(two.phase[0], abs=1e-9)
+        assert bool(one.hit[0]) == bool(two.hit[0])
+    assert np.array_equal(one.hit_counts[0], two.hit_counts[0]) and one.hit_counts.sum() >= 4

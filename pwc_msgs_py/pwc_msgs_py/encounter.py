@@ -204,6 +204,8 @@ class EncounterPhase:
 
     def update(self, t: float, encounter_frequency) -> np.ndarray:
         """Advance to time ``t`` [s] with the current omega_e [rad/s] (n,). Returns r."""
+        if self.n == 1 and self._started:
+            return self._update_one(t, float(np.ravel(encounter_frequency)[0]))
         f_new = np.broadcast_to(np.asarray(encounter_frequency, dtype=float), (self.n,)) / (2.0 * math.pi)
         f_new = np.where(f_new < MIN_ENCOUNTER_HZ, 0.0, f_new)
         if not self._started:
@@ -223,3 +225,21 @@ class EncounterPhase:
         self._p = self._p_c + (t - self.t_c) * self._f
         self.new_hits = np.maximum((np.floor(self._p) - np.floor(prev)).astype(np.int64), 0)
         return self.r
+
+    def _update_one(self, t: float, omega_e: float) -> np.ndarray:
+        """update() for a single craft in plain floats (numpy call overhead dominates at n = 1);
+        the same arithmetic as the vectorised path, so both agree to rounding."""
+        f_new = omega_e / (2.0 * math.pi)
+        if f_new < MIN_ENCOUNTER_HZ:
+            f_new = 0.0
+        f_old, t_c, p_c = float(self._f[0]), float(self.t_c[0]), float(self._p_c[0])
+        prev = float(self._p[0])
+        if abs(f_old - f_new) > self.change_threshold * f_new:
+            p_c = p_c + (t - t_c) * f_old
+            t_c, f_old = t, f_new
+            self._p_c[0], self.t_c[0], self._f[0] = p_c, t_c, f_new
+        p = p_c + (t - t_c) * f_old
+        self._p[0] = p
+        self.new_hits[0] = max(int(math.floor(p) - math.floor(prev)), 0)
+        r = p % 1.0
+        return np.array([0.0 if r >= 1.0 else r])

@@ -142,6 +142,8 @@ class PulseWaves(_WaveBase):
         return self._phase
 
     def update(self, t: float, eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        if self.n == 1:
+            return self._update_one(t, float(eta[0, 5]), float(nu[0, 0]), float(nu[0, 1]))
         gamma = wrap_angle(self.direction - eta[:, 5])
         self.angle_of_attack = gamma
         omega_e = np.abs(signed_encounter_frequency(nu[:, 0], self.period, gamma, nu[:, 1], self.g))
@@ -156,6 +158,31 @@ class PulseWaves(_WaveBase):
         tau[:, 3] = v * self.lever * np.sin(gamma)
         tau[:, 4] = -v * self.lever * np.cos(gamma)
         return tau.copy()
+
+    def _update_one(self, t: float, psi: float, u: float, v_sway: float) -> np.ndarray:
+        """update() for one craft in plain floats (the plant's n = 1 step costs ~40 us; the
+        vectorised path alone cost ~85 us there). Same equations as the batch path."""
+        gamma = wrap_angle(self.direction - psi)
+        self.angle_of_attack[0] = gamma
+        w0 = self._omega0
+        cg, sg = math.cos(gamma), math.sin(gamma)
+        omega_e = abs(w0 - w0 * w0 / self.g * (u * cg + v_sway * sg))
+        phase = self._phase
+        r = float(phase.update(t, omega_e)[0])
+        active = self.vertical_force > 0.0
+        hit = active and r < self.pulse_fraction and phase._f[0] > 0.0
+        self.hit[0] = hit
+        if active and phase.new_hits[0]:
+            self.hit_counts[0, int(encounter_sector_index(gamma))] += int(phase.new_hits[0])
+        tau = np.zeros((1, 6))
+        if hit:
+            f = self.vertical_force
+            tau[0, 0] = self.horizontal_fraction * f * cg
+            tau[0, 1] = self.horizontal_fraction * f * sg
+            tau[0, 2] = -f
+            tau[0, 3] = f * self.lever * sg
+            tau[0, 4] = -f * self.lever * cg
+        return tau
 
     def elevation(self, t: float, north, east) -> np.ndarray:
         """Regular sinusoid of amplitude height/2 travelling along ``direction`` (eq. 69).
