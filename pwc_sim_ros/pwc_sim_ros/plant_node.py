@@ -37,6 +37,11 @@ PARAMS = datum_specs() + PLANT_MODEL_SPECS + (
     ParamSpec('clock_rate', 100.0, '/clock rate, simulated time', 'Hz', min=10.0, max=1000.0, dynamic=False),
     ParamSpec('cmd_timeout', 0.5, 'a command older than this is treated as zero throttle', 's',
               min=0.05, max=10.0),
+    ParamSpec('clock_wait_subscribers', 0, 'hold simulated time at 0 until /clock has this many subscriptions '
+              '(the scenario runner sets it to the number of use_sim_time nodes, so nothing misses the start)',
+              min=0, max=1000, dynamic=False),
+    ParamSpec('clock_wait_timeout', 30.0, 'start anyway after this long waiting for clock_wait_subscribers',
+              's (wall)', min=0.0, max=600.0, dynamic=False),
     ParamSpec('tick', 0.01, 'wall-clock period of the stepping timer', 's', min=0.001, max=0.1, dynamic=False),
 )
 
@@ -81,9 +86,14 @@ class PlantNode(Node):
         self.steps_per_fix = max(1, round(1.0 / (p['fix_rate'] * dt)))
         self.steps_per_clock = max(1, round(1.0 / (p['clock_rate'] * dt)))
         self.steps = 0
-        self.max_steps_per_tick = max(10, int(4 * self.rtf * p['tick'] / dt) + 1)
+        # catch up after a scheduling stall of up to 0.25 s wall; beyond that, slip
+        self.max_steps_per_tick = max(10, int(0.25 * self.rtf / dt) + 1)
         self.wall_start = time.monotonic()
         self.sim_start = 0.0
+        # Hold simulated time at 0 until every use_sim_time node listens to /clock (clock_wait_subscribers).
+        self.waiting = self.pub_clock is not None and p['clock_wait_subscribers'] > 0
+        self.wait_deadline = self.wall_start + p['clock_wait_timeout']
+        self.wait_matched_at = None
         self._publish_sea_state()
         self._publish_state()
         self.create_timer(p['tick'], self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -126,6 +136,19 @@ class PlantNode(Node):
 
     # -- stepping ----------------------------------------------------------------
     def _on_tick(self):
+        if self.waiting:
+            now = time.monotonic()
+            if self.wait_matched_at is None and \
+                    self.pub_clock.get_subscription_count() >= self.params['clock_wait_subscribers']:
+                self.wait_matched_at = now
+            ready = self.wait_matched_at is not None and now - self.wait_matched_at >= 0.5
+            if not ready and now < self.wait_deadline:
+                return
+            if not ready:
+                self.get_logger().warn('clock_wait_subscribers not reached; starting simulated time anyway')
+            self.waiting = False
+            self.wall_start = time.monotonic()
+            self.sim_start = self.craft.time
         target = self.sim_start + (time.monotonic() - self.wall_start) * self.rtf
         dt = self.craft.dt
         n = 0
@@ -150,8 +173,11 @@ class PlantNode(Node):
             throttle, steer = 0.0, 0.0
         else:
             throttle, steer = self.throttle_cmd, self.steer_cmd
+        was_active = self.craft.waves_active
         self.craft.step(throttle, steer_topic_to_model(steer))
         self.steps += 1
+        if self.craft.waves_active and not was_active:
+            self._publish_sea_state()   # waves.start_time reached: the sea turns rough now
         if self.craft.wave_hit:
             self.hits += 1
         if self.pub_clock is not None and self.steps % self.steps_per_clock == 0:
@@ -181,6 +207,8 @@ class PlantNode(Node):
         d.set('pitch_max_deg', math.degrees(self.pitch_max))
         d.set('capsized', self.craft.capsized)
         d.set('wave_hits', self.hits)
+        for sector, n in self.craft.hits_by_sector.items():
+            d.set(f'wave_hits_{sector}', n)
         d.set('commands_stale', self.stale)
         d.set('estop', self.estop)
         if self.craft.capsized:
@@ -199,7 +227,7 @@ class PlantNode(Node):
 
     def _publish_sea_state(self):
         p = self.params
-        height = p['waves.height'] if self.craft.waves is not None else 0.0
+        height = p['waves.height'] if self.craft.waves_active else 0.0
         self.pub_sea[topics.WAVE_HEIGHT].publish(float64(height))
         self.pub_sea[topics.WAVE_PERIOD].publish(float64(p['waves.period']))
         self.pub_sea[topics.WAVE_DIRECTION].publish(float64(wrap_angle(p['waves.direction'])))
