@@ -12,6 +12,8 @@ plant:
     fix_rate: 10.0
     clock_rate: 100.0
     cmd_timeout: 0.5
+    clock_wait_subscribers: 0
+    clock_wait_timeout: 30.0
     tick: 0.01
     waves:
       model: none
@@ -19,6 +21,7 @@ plant:
       period: 6.0
       direction: 0.0
       seed: 0
+      start_time: 0.0
       spreading_s: 10.0
       pulse_force: 5000.0
       reference_height: 1.8

@@ -20,106 +20,12 @@ from pathlib import Path
 from typing import Callable, Dict, List, Optional
 
 REPO = Path(__file__).resolve().parents[1]
-PKG_PATHS = [str(REPO / 'pwc_msgs_py'), str(REPO / 'pwc_autopilot_ros'), str(REPO / 'pwc_sim_ros')]
+sys.path[:0] = [p for p in (str(REPO / 'pwc_msgs_py'), str(REPO / 'pwc_autopilot_ros'),
+                            str(REPO / 'pwc_sim_ros')) if p not in sys.path]
 
-# (package, executable) -> module with main()
-EXECUTABLES = {
-    ('pwc_autopilot_ros', 'lead_ingest'): 'pwc_autopilot_ros.lead_ingest_node',
-    ('pwc_autopilot_ros', 'reference_generator'): 'pwc_autopilot_ros.reference_generator_node',
-    ('pwc_autopilot_ros', 'surge_controller'): 'pwc_autopilot_ros.surge_controller_node',
-    ('pwc_autopilot_ros', 'heading_controller'): 'pwc_autopilot_ros.heading_controller_node',
-    ('pwc_autopilot_ros', 'mavlink_bridge'): 'pwc_autopilot_ros.mavlink_bridge_node',
-    ('pwc_sim_ros', 'plant'): 'pwc_sim_ros.plant_node',
-    ('pwc_sim_ros', 'lead_boat'): 'pwc_sim_ros.lead_boat_node',
-    ('pwc_sim_ros', 'mavlink_vehicle'): 'pwc_sim_ros.mavlink_vehicle_node',
-}
-
-_used_domains = set()
-
-
-def _free_domain() -> int:
-    rng = random.Random(os.getpid() * 7919 + time.time_ns())
-    while True:
-        d = rng.randint(1, 100)
-        if d not in _used_domains:
-            _used_domains.add(d)
-            return d
-
-
-def ros_env(domain_id: int, log_dir: str) -> Dict[str, str]:
-    env = dict(os.environ)
-    env['ROS_DOMAIN_ID'] = str(domain_id)
-    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    env['ROS_LOG_DIR'] = log_dir
-    env['ROS_HOME'] = log_dir
-    env['PYTHONPATH'] = os.pathsep.join(PKG_PATHS + [env.get('PYTHONPATH', '')]).rstrip(os.pathsep)
-    env['PYTHONUNBUFFERED'] = '1'
-    env.pop('RMW_IMPLEMENTATION', None)
-    return env
-
-
-def param_args(params: Optional[Dict[str, object]] = None, params_file: Optional[str] = None,
-               name: Optional[str] = None) -> List[str]:
-    args = ['--ros-args']
-    if name:
-        args += ['-r', f'__node:={name}']
-    if params_file:
-        args += ['--params-file', str(params_file)]
-    for k, v in (params or {}).items():
-        args += ['-p', f'{k}:={_yaml_value(v)}']
-    return args
-
-
-def _yaml_value(v) -> str:
-    if isinstance(v, bool):
-        return 'true' if v else 'false'
-    if isinstance(v, (list, tuple)):
-        return '[' + ','.join(_yaml_value(x) for x in v) + ']'
-    if isinstance(v, float):
-        return repr(v)
-    return str(v)
-
-
-class NodeProcess:
-    """One node as a child process (own session, so SIGINT reaches only it)."""
-
-    def __init__(self, argv: List[str], env: Dict[str, str], log_path: Path):
-        self.argv = argv
-        self.log_path = log_path
-        self._log = open(log_path, 'wb')
-        self.proc = subprocess.Popen(argv, env=env, stdout=self._log, stderr=subprocess.STDOUT,
-                                     stdin=subprocess.DEVNULL, start_new_session=True)
-
-    @property
-    def returncode(self):
-        return self.proc.poll()
-
-    def alive(self) -> bool:
-        return self.proc.poll() is None
-
-    def output(self) -> str:
-        self._log.flush()
-        try:
-            return self.log_path.read_text(errors='replace')
-        except OSError:
-            return ''
-
-    def stop(self, timeout: float = 10.0) -> int:
-        if self.proc.poll() is None:
-            try:
-                os.killpg(self.proc.pid, signal.SIGINT)
-            except ProcessLookupError:
-                pass
-            try:
-                self.proc.wait(timeout)
-            except subprocess.TimeoutExpired:
-                try:
-                    os.killpg(self.proc.pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
-                self.proc.wait(5)
-        self._log.close()
-        return self.proc.returncode
+# The generic process / environment parts live in the package (the scenario runner uses them too).
+from pwc_sim_ros.graph_processes import (EXECUTABLES, PKG_PATHS, NodeProcess, param_args,  # noqa: E402,F401
+                                         ros_env, yaml_value as _yaml_value, free_domain as _free_domain)
 
 
 class RosGraph:

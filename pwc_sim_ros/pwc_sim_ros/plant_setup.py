@@ -51,6 +51,8 @@ PLANT_MODEL_SPECS = (
               dynamic=False),
     ParamSpec('waves.direction', 0.0, 'wave propagation direction, ENU yaw', 'rad', min=-4 * math.pi,
               max=4 * math.pi, dynamic=False),
+    ParamSpec('waves.start_time', 0.0, 'plant time from which the waves act (a calm leg, then a rough one; '
+              'before it the sea is calm and sea/wave_height reads 0)', 's', min=0.0, max=1e6, dynamic=False),
     ParamSpec('waves.seed', 0, 'random seed of the irregular sea', min=0, max=2 ** 31 - 1, dynamic=False),
     ParamSpec('waves.spreading_s', 10.0, 'cos-2s directional spreading exponent (irregular)', min=0.0,
               max=100.0, dynamic=False),
@@ -97,7 +99,10 @@ class SimulatedCraft:
             s = values['waves.spreading_s']
             self.waves = IrregularWaves(1, values['waves.height'], values['waves.period'], beta_ned,
                                         spreading_s=s if s > 0 else None, seed=values['waves.seed'])
-        disturbances = [self.waves] if self.waves is not None else []
+        # waves.start_time: the waves join the plant's disturbances at that plant time.
+        self.waves_start_time = float(values.get('waves.start_time', 0.0))
+        self._waves_pending = self.waves is not None and self.waves_start_time > 0.0
+        disturbances = [self.waves] if (self.waves is not None and not self._waves_pending) else []
         speed = values['current.speed']
         flow_ned = enu_yaw_to_ned_yaw(values['current.direction'])
         current_ned = None
@@ -117,7 +122,22 @@ class SimulatedCraft:
 
     def step(self, throttle: float, steer_model: float) -> None:
         """One fixed step; steer in the model's sign (frames.steer_topic_to_model)."""
+        if self._waves_pending and self.plant.time + 0.5 * self.dt >= self.waves_start_time:
+            self.plant.disturbances = (self.waves,) + tuple(self.plant.disturbances)
+            self._waves_pending = False
         self.plant.step(throttle, steer_model, self.dt)
+
+    @property
+    def waves_active(self) -> bool:
+        """True once the waves act on the craft (waves.model not none, past waves.start_time)."""
+        return self.waves is not None and not self._waves_pending
+
+    @property
+    def hits_by_sector(self) -> dict:
+        """Wave hits so far per sea sector name ('following', 'quartering', 'beam', 'bow', 'head')."""
+        if self.waves is None:
+            return {}
+        return {s.name.lower(): int(c[0]) for s, c in self.waves.hits_by_sector.items()}
 
     @property
     def time(self) -> float:
@@ -134,11 +154,11 @@ class SimulatedCraft:
 
     @property
     def wave_phase(self) -> Optional[float]:
-        return None if self.waves is None else float(self.waves.phase[0])
+        return None if not self.waves_active else float(self.waves.phase[0])
 
     @property
     def wave_hit(self) -> bool:
-        return bool(self.waves is not None and self.waves.hit[0])
+        return bool(self.waves_active and self.waves.hit[0])
 
     @property
     def jet_ventilated(self) -> bool:

@@ -1,0 +1,19 @@
+# Issue 4 acceptance: rough beam sea (pulse model, Hs 1.2 m, period 8 s) at 5 m/s, from
+# t = 30 s when the craft is at speed: no wave hit inside the beam sector, max roll below the
+# capsize threshold (60 deg), and the craft still makes way toward the lead.
+name: beam_sea_T8
+description: straight lead East at 5 m/s, pulse waves Hs 1.2 m, T 8 s, travelling North (beam)
+duration: 120.0
+real_time_factor: 4.0
+lead:
+  path: straight
+  speed: 5.0
+  start_pose: [30.0, 0.0, 0.0]
+  gnss: {rate: 2.0, noise: 1.5, latency: 0.2, seed: 7}
+sea:
+  waves: {model: pulse, height: 1.2, period: 8.0, direction_deg: 90.0, start_time: 30.0}
+expect:
+  waves.hits_by_sector.beam: {max: 0}
+  attitude.max_roll_deg: {max: 60.0}
+  waves.capsized: {equals: false}
+  progress.made_good_toward_lead_rough_mps: {min: 0.5}
