@@ -11,7 +11,20 @@ then, in this order:
   at ``lead_decel_assumed`` and stop in v_L^2 / (2 a_L). The speed is limited so
   that  u * T_coast <= gap - leash_min - stop_margin + v_L^2 / (2 a_L):
   behind a decelerating lead the craft starts slowing early and stops short of
-  leash_min;
+  leash_min. Defaults measured on the calibrated plant (closed-loop tests): with
+  zero throttle the craft coasts 20.5 m from 5 m/s to 0.2 m/s, 10.5 m from 2 m/s,
+  and then creeps on (quadratic drag: 4 m more in the next 40 s), so
+  d(u) ~ 3.5 s * u + 5 m (coast_time_constant 3.5 s, stop_margin 5 m; the first
+  values, 1.8 s and 3 m, let the craft coast to 11 m behind a lead stopping at
+  0.5 m/s^2). lead_decel_assumed 0.7 m/s^2 (was 1.0): with 1.0 the limit would
+  hold the craft below 5 m/s at the 30 m setpoint behind a 5 m/s lead. A lead
+  braking harder than about 1 m/s^2 from 5 m/s cannot be guaranteed 20 m: the
+  craft has no reverse;
+- low-passed (first order, ``smoothing_time_constant``, 1.5 s): the lead's speed and
+  position come from 1-10 Hz GNSS through a filter, and their noise (some tenths of
+  a m/s) would otherwise reach the throttle through the surge PI at every fix (in
+  closed loop with 1.5 m at 2 Hz the throttle swung between 0 and 0.6). The stopping
+  limit and the leash_min rule are applied after it, undelayed;
 - rate limited (``speed_rate_up`` / ``speed_rate_down``), within [0, speed_max];
 - hard rule: gap or straight-line distance below ``leash_min`` -> 0 at once
   (not rate limited), until both are above leash_min + ``leash_min_hysteresis``.
@@ -44,10 +57,12 @@ class LeashParams:
     gap_correction_max: float = 1.5     # gap_correction_max: saturation of the gap correction [m/s], [0, 10]
     speed_rate_up: float = 0.8          # speed_rate_up: max rise of the speed reference [m/s^2], [0.05, 10]
     speed_rate_down: float = 3.0        # speed_rate_down: max fall of the speed reference [m/s^2], [0.05, 20]
-    coast_time_constant: float = 1.8    # coast_time_constant: stopping distance / speed by drag only [s], [0.1, 20]
-    stop_margin: float = 3.0            # stop_margin: extra distance kept in front of leash_min [m], [0, 50]
-    lead_decel_assumed: float = 1.0     # lead_decel_assumed: lead braking assumed for the stopping limit [m/s^2]
+    coast_time_constant: float = 3.5    # coast_time_constant: stopping distance / speed by drag only [s], [0.1, 20]
+    stop_margin: float = 5.0            # stop_margin: extra distance kept in front of leash_min [m], [0, 50]
+    lead_decel_assumed: float = 0.7     # lead_decel_assumed: lead braking assumed for the stopping limit [m/s^2]
     leash_min_hysteresis: float = 1.0   # leash_min_hysteresis: resume only above leash_min + this [m], [0, 20]
+    smoothing_time_constant: float = 1.5   # speed_smoothing_time_constant: first-order low-pass of the follow /
+    #                                        catch-up speed (not of the stopping limit or leash_min) [s], [0, 20]
 
 
 @dataclass(frozen=True)
@@ -71,6 +86,7 @@ class Leash:
         self.speed_ref = min(max(initial_speed, 0.0), self.params.speed_max)
         self._last_t: Optional[float] = None
         self._too_close = False
+        self._smoothed: Optional[float] = None
 
     def stopping_limit(self, gap: float, lead_speed: float) -> float:
         """Highest craft speed that can still stop (by drag) before leash_min + stop_margin [m/s]."""
@@ -92,6 +108,7 @@ class Leash:
             self._too_close = closest < p.leash_min
         if self._too_close or not math.isfinite(gap):
             self.speed_ref = 0.0
+            self._smoothed = None
             return LeashOutput(0.0, 0.0, gap, LeashState.TOO_CLOSE)
         v_lead = max(lead_speed_along, 0.0)
         corr = min(max(p.k_gap * (gap - p.leash_distance), -p.gap_correction_max), p.gap_correction_max)
@@ -100,6 +117,12 @@ class Leash:
         if gap > p.leash_max:
             raw = p.speed_max
             state = LeashState.CATCH_UP
+        tau = p.smoothing_time_constant
+        if self._smoothed is None or tau <= 0.0:
+            self._smoothed = raw
+        else:
+            self._smoothed += (raw - self._smoothed) * dt / (tau + dt)
+        raw = self._smoothed
         stop = self.stopping_limit(gap, v_lead)
         if stop < raw:
             raw = stop

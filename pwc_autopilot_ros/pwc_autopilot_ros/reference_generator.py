@@ -21,6 +21,7 @@ distance under leash_min -> speed 0.
 """
 from __future__ import annotations
 
+import collections
 import enum
 import math
 from dataclasses import dataclass, field
@@ -57,6 +58,8 @@ class ReferenceGeneratorParams:
     track: BreadcrumbParams = field(default_factory=BreadcrumbParams)
     sea_state: SeaStateParams = field(default_factory=SeaStateParams)
     strategy: SeaStrategyParams = field(default_factory=SeaStrategyParams)
+    track_smoothing_window: float = 8.0  # track_smoothing_window: breadcrumbs from the lead estimate averaged over
+    #                                      this window, laid at its centre (half a window late) [s], [0, 30]; 0 = off
 
 
 @dataclass(frozen=True)
@@ -92,6 +95,8 @@ class ReferenceGenerator:
         self._phase_t: Optional[float] = None
         self._held_heading: Optional[float] = None
         self._was_following = False
+        self._hist = collections.deque()     # (t, x, y) of the lead, predicted to each step, for the track smoother
+        self._hist_sum = [0.0, 0.0, 0.0]
         self.mode = SeaMode.DISENGAGED if not self.engaged else SeaMode.LEAD_LOST
 
     # -- inputs ------------------------------------------------------------------
@@ -142,10 +147,41 @@ class ReferenceGenerator:
             self._held_heading = self.craft[3] if self.craft is not None else 0.0
         self.leash.reset(0.0)
         self._was_following = False
+        self._hist.clear()
+        self._hist_sum = [0.0, 0.0, 0.0]
         self.mode = mode
         diag.update(mode=mode.value, failsafe=failsafe.value)
         return References(now, 0.0, self._held_heading, None, mode, failsafe, diag.get('gap'),
                           diag.get('distance_to_lead'), diag.get('cross_track_error', 0.0), diag)
+
+    def _lay_breadcrumb(self, now: float, lx: float, ly: float) -> None:
+        """Offer the track a breadcrumb: the lead's position, or its mean over the smoothing window.
+
+        The mean of the positions over [now - W, now] is the least-squares straight-line fit
+        evaluated at the window's mean time: on a straight leg it lies on the lead's track
+        (no cross-track bias), and it averages out the filter's wander (0.6-0.9 m RMS
+        with 1.5 m GNSS at 2 Hz, to about 0.3-0.45 m at W = 8 s). The price is a lag of
+        W/2 (20 m at 5 m/s), harmless with the craft 20-50 m behind, and a rounding of
+        the lead's corners by a few metres, which the craft could not follow anyway.
+        A breadcrumb is laid only once the window is at least half full.
+        """
+        w = self.params.track_smoothing_window
+        if w <= 0.0:
+            self.track.add(lx, ly)
+            return
+        h, sm = self._hist, self._hist_sum
+        h.append((now, lx, ly))
+        sm[0] += now
+        sm[1] += lx
+        sm[2] += ly
+        while h and h[0][0] < now - w:
+            t0, x0, y0 = h.popleft()
+            sm[0] -= t0
+            sm[1] -= x0
+            sm[2] -= y0
+        if now - h[0][0] >= 0.5 * w:
+            n = len(h)
+            self.track.add(sm[1] / n, sm[2] / n)
 
     # -- main --------------------------------------------------------------------
     def step(self, now: float) -> References:
@@ -166,7 +202,7 @@ class ReferenceGenerator:
         # lead predicted to now (constant velocity from the estimate's stamp)
         dt = max(now - self.lead.t, 0.0)
         lx, ly = self.lead.x + self.lead.vx * dt, self.lead.y + self.lead.vy * dt
-        self.track.add(lx, ly)
+        self._lay_breadcrumb(now, lx, ly)
         if not self._was_following:
             self.leash.reset(max(surge, 0.0))
             self.guidance.reset()
@@ -178,6 +214,10 @@ class ReferenceGenerator:
         if g.s is not None:
             lead_s = self.track.lead_arc_length(lx, ly)
             gap = lead_s - g.s
+            s0 = float(self.track.arc_lengths[0])
+            if g.s < s0:        # behind the start of the track (start-up): add the straight line to its start
+                p0 = self.track.points[0]
+                gap = lead_s - s0 + math.hypot(p0[0] - x, p0[1] - y)
             pts = self.track.points
             chi_end = math.atan2(pts[-1, 1] - pts[-2, 1], pts[-1, 0] - pts[-2, 0])
             v_along = self.lead.vx * math.cos(chi_end) + self.lead.vy * math.sin(chi_end)

@@ -1,0 +1,323 @@
+"""Closed-loop mission simulator without ROS: the autopilot's logic on the plant, wired as the nodes are.
+
+Pure Python (no rclpy). The fast way to tune, and the engine of batch
+evaluations (Monte Carlo). It wires exactly what the ROS graph wires, with the
+same rates and the same conversions:
+
+    LeadBoatModel (lead_boat node, ``lead_rate`` 50 Hz)
+      -> GnssModel (rate, noise, latency, dropouts, outages; fixes stamped at measurement)
+      -> lat/lon (pwc_msgs_py.geodesy, the datum) with the NavSatFix covariance
+      -> LeadIngest.on_fix at delivery time (lead_ingest node)
+      -> LeadIngest.estimate published at ``lead_publish_rate`` (20 Hz, leash/lead)
+      -> ReferenceGenerator at ``control_rate`` (20 Hz): pwc/odom (``odom_rate`` 50 Hz),
+         sea/wave_height, period, direction (every ``sea_publish_period`` s and when the
+         waves start, as the plant node), sea/wave_phase (odom rate), leash/engage, pwc/estop
+      -> SurgeController, HeadingController at ``control_rate`` (pwc/ref/*, pwc/odom,
+         pwc/jet_ventilated, pwc/estop)
+      -> SimulatedCraft (plant node: RK4 at plant dt 0.01 s, estop -> zero commands,
+         steer_model = -steer_topic)
+
+Within a control tick the order is ingest publish -> reference generator ->
+controllers, so the chain has no artificial transport delay (DDS adds a few
+ms); commands are held over the tick (zero-order hold), as the plant node
+holds the last command.
+
+API::
+
+    result = run_mission(MissionConfig(lead=dict(path='straight', speed=5.0, start_pose=(40, 0, 0)),
+                                       gnss=dict(rate_hz=2.0, noise_sigma=1.5, seed=1),
+                                       duration=120.0,
+                                       events=[Event(30.0, EventKind.JET_LIFT, 2.0)]))
+    result.t, result.craft['x'], result.commands['throttle'], result.mode, ...
+    result.gap, result.cross_track        # along the lead's TRUE track (pwc_sim_ros.metrics)
+    result.metrics(setpoint=30.0)         # pwc_sim_ros.metrics.compute_metrics on this run
+
+Events (``Event(t, kind, value)``): ESTOP (bool), ENGAGE (bool, leash/engage),
+JET_LIFT (seconds the nozzle is held out of the water, the plant's sim/jet_lift).
+Lead silence: GNSS ``outages`` [(t_start, t_end)] in the gnss kwargs.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+
+from pwc_autopilot_ros.heading_controller import HeadingController, HeadingControllerParams
+from pwc_autopilot_ros.lead_filter import LeadFilterParams
+from pwc_autopilot_ros.lead_ingest import LeadIngest
+from pwc_autopilot_ros.lead_validation import LeadValidationParams
+from pwc_autopilot_ros.reference_generator import ReferenceGenerator, ReferenceGeneratorParams
+from pwc_autopilot_ros.surge_controller import SurgeController, SurgeControllerParams
+from pwc_msgs_py.frames import heading_error, steer_topic_to_model, wrap_angle
+from pwc_msgs_py.geodesy import LocalTangentPlane
+from pwc_msgs_py.topics import SeaMode
+
+from . import metrics as mission_metrics
+from .gnss_model import GnssModel
+from .lead_boat_model import LeadBoatModel
+from .plant_setup import PLANT_MODEL_SPECS, SimulatedCraft
+
+SECTORS = ('following', 'quartering', 'beam', 'bow', 'head')
+
+
+class EventKind(enum.Enum):
+    ESTOP = 'estop'          # value: bool (pwc/estop)
+    ENGAGE = 'engage'        # value: bool (leash/engage)
+    JET_LIFT = 'jet_lift'    # value: seconds out of the water (sim/jet_lift)
+
+
+@dataclass(frozen=True)
+class Event:
+    t: float                 # simulated time [s]
+    kind: EventKind
+    value: float = True
+
+
+def plant_defaults() -> dict:
+    """The plant node's parameter dict with every default (PLANT_MODEL_SPECS)."""
+    return {s.name: (list(s.default) if isinstance(s.default, (list, tuple)) else s.default)
+            for s in PLANT_MODEL_SPECS}
+
+
+def _sim_reference_params() -> ReferenceGeneratorParams:
+    return ReferenceGeneratorParams(autostart=True)     # as the simulation configs
+
+
+@dataclass
+class MissionConfig:
+    """One closed-loop mission. Every field has the default the ROS configs use (autostart on)."""
+    plant: dict = field(default_factory=dict)            # plant node parameters (over plant_defaults())
+    lead: dict = field(default_factory=dict)             # LeadBoatModel kwargs (path, start_pose, speed, ...)
+    gnss: dict = field(default_factory=dict)             # GnssModel kwargs (rate_hz, noise_sigma, latency, seed, outages)
+    lead_filter: LeadFilterParams = field(default_factory=LeadFilterParams)
+    lead_validation: LeadValidationParams = field(default_factory=LeadValidationParams)
+    reference: ReferenceGeneratorParams = field(default_factory=_sim_reference_params)
+    surge: SurgeControllerParams = field(default_factory=SurgeControllerParams)
+    heading: HeadingControllerParams = field(default_factory=HeadingControllerParams)
+    duration: float = 120.0                               # simulated [s]
+    events: Sequence[Event] = ()
+    datum: tuple = (57.60, 11.60)                         # datum_lat, datum_lon [deg]
+    control_rate: float = 20.0                            # reference generator and controllers [Hz]
+    lead_publish_rate: float = 20.0                       # leash/lead [Hz]
+    lead_rate: float = 50.0                               # lead boat model step [Hz]
+    odom_rate: float = 50.0                               # pwc/odom, pwc/jet_ventilated, sea/wave_phase [Hz]
+    sea_publish_period: float = 1.0                       # sea/wave_height, period, direction [s]
+    fix_sigma: Optional[float] = None                     # NavSatFix covariance sigma (default: gnss noise)
+    record_rate: float = 20.0                             # time-series sample rate [Hz] (<= control rate)
+
+
+@dataclass
+class MissionResult:
+    """Time series at record_rate (arrays of equal length) and end-of-run counters."""
+    config: MissionConfig
+    t: np.ndarray
+    craft: Dict[str, np.ndarray]        # x y yaw roll pitch u v r (ENU / FLU)
+    lead: Dict[str, np.ndarray]         # truth: x y yaw speed
+    lead_estimate: Dict[str, np.ndarray]   # leash/lead: x y speed (nan before the first fix)
+    refs: Dict[str, np.ndarray]         # speed heading throttle_limit (nan = none) gap cross_track (generator's)
+    commands: Dict[str, np.ndarray]     # throttle steer (topic sign: + = port) heading_error
+    mode: List[str]                     # pwc/sea_mode values
+    failsafe: List[str]
+    sea: Dict[str, np.ndarray]          # phase (nan = none) hit (bool) ventilated (bool)
+    hits_by_sector: Dict[str, np.ndarray]   # cumulative wave hits per sector at each sample
+    gap: np.ndarray                     # along the lead's true track [m] (nan outside the lead's time)
+    cross_track: np.ndarray             # to the lead's true track, + = left [m]
+    capsized: bool
+    ingest_counters: dict
+    diagnostics: List[dict]             # reference generator diagnostics (at record rate)
+
+    def mask(self, t_from: float = -math.inf, t_to: float = math.inf) -> np.ndarray:
+        return (self.t >= t_from) & (self.t <= t_to)
+
+    def series(self) -> mission_metrics.MissionSeries:
+        """This run as the recorder's MissionSeries (for pwc_sim_ros.metrics)."""
+        c, ld = self.craft, self.lead
+        s = mission_metrics.MissionSeries()
+        s.craft = np.column_stack([self.t, c['x'], c['y'], c['yaw'], c['roll'], c['pitch'], c['u'], c['r']])
+        s.lead = np.column_stack([self.t, ld['x'], ld['y'], ld['yaw'], ld['speed']])
+        ok = np.isfinite(self.lead_estimate['x'])
+        s.leash_lead = np.column_stack([self.t[ok], self.lead_estimate['x'][ok], self.lead_estimate['y'][ok]])
+        s.ref_speed = np.column_stack([self.t, self.refs['speed']])
+        s.ref_heading = np.column_stack([self.t, self.refs['heading']])
+        s.throttle = np.column_stack([self.t, self.commands['throttle']])
+        s.steer = np.column_stack([self.t, self.commands['steer']])
+        ph = np.isfinite(self.sea['phase'])
+        s.wave_phase = np.column_stack([self.t[ph], self.sea['phase'][ph]])
+        s.wave_height = np.column_stack([self.t, self.sea['height']])
+        s.jet_ventilated = np.column_stack([self.t, self.sea['ventilated'].astype(float)])
+        s.sea_mode = list(zip(self.t.tolist(), self.mode))
+        kv = {f'wave_hits_{k}': str(int(v[-1])) for k, v in self.hits_by_sector.items() if len(v)}
+        kv['capsized'] = str(self.capsized)
+        s.diagnostics = [(float(self.t[-1]), 'plant', kv)] if len(self.t) else []
+        return s
+
+    def metrics(self, **kwargs) -> dict:
+        """pwc_sim_ros.metrics.compute_metrics of this run (kwargs: setpoint, leash_min, ...)."""
+        lp = self.config.reference.leash
+        kw = dict(setpoint=lp.leash_distance, leash_min=lp.leash_min, leash_max=lp.leash_max)
+        kw.update(kwargs)
+        return mission_metrics.compute_metrics(self.series(), **kw)
+
+
+def _every(rate: float, dt: float) -> int:
+    return max(1, int(round(1.0 / (rate * dt))))
+
+
+def run_mission(cfg: MissionConfig) -> MissionResult:
+    """Simulate one mission (see the module docstring)."""
+    values = plant_defaults()
+    values.update(cfg.plant)
+    craft = SimulatedCraft(values)
+    dt = craft.dt
+    lead = LeadBoatModel(**cfg.lead)
+    gnss = GnssModel(**cfg.gnss)
+    ltp = LocalTangentPlane(*cfg.datum)
+    ingest = LeadIngest(cfg.lead_filter, cfg.lead_validation, *cfg.datum)
+    refgen = ReferenceGenerator(cfg.reference)
+    surge = SurgeController(cfg.surge)
+    heading = HeadingController(cfg.heading)
+    sigma = gnss.noise_sigma if cfg.fix_sigma is None else cfg.fix_sigma
+    var = max(sigma, 0.01) ** 2
+    fix_cov = ((var, 0.0), (0.0, var))
+
+    n_lead = _every(cfg.lead_rate, dt)
+    n_ctrl = _every(cfg.control_rate, dt)
+    n_pub = _every(cfg.lead_publish_rate, dt)
+    n_odom = _every(cfg.odom_rate, dt)
+    n_sea = _every(1.0 / cfg.sea_publish_period, dt)
+    n_rec = max(n_ctrl, _every(cfg.record_rate, dt))
+    steps = int(round(cfg.duration / dt))
+    events = sorted(cfg.events, key=lambda e: e.t)
+    ev_i = 0
+
+    estop = False
+    throttle_cmd, steer_cmd = 0.0, 0.0
+    refs = None
+    ref_t = None
+    odom = craft.state_enu()
+    odom_vent = craft.jet_ventilated
+    lead_state = lead.state()
+    est = None
+    sea_waves_were_active = craft.waves_active
+    last_herr = 0.0
+    hit_since_rec = False
+    wave_h_pub = 0.0
+
+    rec = {k: [] for k in ('t', 'x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r', 'lx', 'ly', 'lyaw', 'lspeed',
+                           'ex', 'ey', 'espeed', 'speed_ref', 'heading_ref', 'limit', 'rgap', 'rxte',
+                           'throttle', 'steer', 'herr', 'phase', 'hit', 'vent', 'height')}
+    rec_mode, rec_fs, rec_diag = [], [], []
+    rec_hits = {s: [] for s in SECTORS}
+
+    def publish_sea(now):
+        nonlocal wave_h_pub
+        wave_h_pub = float(values['waves.height']) if craft.waves_active else 0.0
+        refgen.update_sea(now, height=wave_h_pub, period=float(values['waves.period']),
+                          direction=wrap_angle(float(values['waves.direction'])))
+
+    publish_sea(0.0)
+    for k in range(steps + 1):
+        now = k * dt
+        # operator / test events
+        while ev_i < len(events) and events[ev_i].t <= now + 0.5 * dt:
+            e = events[ev_i]
+            if e.kind is EventKind.ESTOP:
+                estop = bool(e.value)
+                refgen.set_estop(estop)
+            elif e.kind is EventKind.ENGAGE:
+                refgen.set_engaged(bool(e.value))
+            elif e.kind is EventKind.JET_LIFT:
+                craft.hold_jet_out(float(e.value))
+            ev_i += 1
+        # lead boat node: truth and GNSS fixes -> lead_ingest
+        if k % n_lead == 0:
+            if k > 0:
+                lead_state = lead.step(n_lead * dt)
+            for fix in gnss.update(now, lead_state.x, lead_state.y):
+                lat, lon, _ = ltp.to_geodetic(fix.x, fix.y)
+                ingest.on_fix(now, fix.stamp, lat, lon, 0.0, 0, fix_cov)
+        # plant node outputs
+        if k % n_odom == 0:
+            odom = craft.state_enu()
+            odom_vent = craft.jet_ventilated
+            refgen.update_craft(odom.t, odom.x, odom.y, odom.yaw, odom.u)
+            ph = craft.wave_phase
+            if ph is not None:
+                refgen.update_sea(now, phase=ph)
+        if craft.waves_active != sea_waves_were_active or k % n_sea == 0:
+            sea_waves_were_active = craft.waves_active
+            publish_sea(now)
+        # lead_ingest publishes leash/lead
+        if k % n_pub == 0:
+            est = ingest.estimate(now)
+            if est is not None:
+                refgen.update_lead(est, received=now)
+        # reference generator and controllers
+        if k % n_ctrl == 0:
+            refs = refgen.step(now)
+            ref_t = now
+            last_herr = heading_error(refs.heading_ref, odom.yaw)
+            so = surge.step(now, refs.speed_ref, ref_t, odom.u, odom.t, heading_err=last_herr,
+                            ventilated=odom_vent, estop=estop, throttle_limit=refs.throttle_limit,
+                            throttle_limit_time=ref_t if refs.throttle_limit is not None else None)
+            ho = heading.step(now, refs.heading_ref, ref_t, odom.yaw, odom.r, odom.u, odom.t,
+                              ventilated=odom_vent, estop=estop)
+            throttle_cmd, steer_cmd = so.throttle, ho.steer
+        # record
+        if k % n_rec == 0:
+            s = craft.state_enu()
+            for key, v in (('t', now), ('x', s.x), ('y', s.y), ('yaw', s.yaw), ('roll', s.roll),
+                           ('pitch', s.pitch), ('u', s.u), ('v', s.v), ('r', s.r),
+                           ('lx', lead_state.x), ('ly', lead_state.y), ('lyaw', lead_state.yaw),
+                           ('lspeed', lead_state.speed),
+                           ('ex', est.x if est else math.nan), ('ey', est.y if est else math.nan),
+                           ('espeed', est.speed if est else math.nan),
+                           ('speed_ref', refs.speed_ref), ('heading_ref', refs.heading_ref),
+                           ('limit', math.nan if refs.throttle_limit is None else refs.throttle_limit),
+                           ('rgap', math.nan if refs.gap is None else refs.gap),
+                           ('rxte', refs.cross_track_error), ('throttle', throttle_cmd), ('steer', steer_cmd),
+                           ('herr', last_herr),
+                           ('phase', math.nan if craft.wave_phase is None else craft.wave_phase),
+                           ('hit', hit_since_rec), ('vent', craft.jet_ventilated), ('height', wave_h_pub)):
+                rec[key].append(v)
+            hit_since_rec = False
+            rec_mode.append(refs.mode.value)
+            rec_fs.append(refs.failsafe.value)
+            rec_diag.append(refs.diagnostics)
+            hbs = craft.hits_by_sector
+            for sct in SECTORS:
+                rec_hits[sct].append(hbs.get(sct, 0))
+        if k == steps:
+            break
+        # plant node: estop -> zero commands
+        thr, st = (0.0, 0.0) if estop else (throttle_cmd, steer_cmd)
+        craft.step(thr, steer_topic_to_model(st))
+        hit_since_rec = hit_since_rec or craft.wave_hit
+
+    a = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
+    t = a['t']
+    lead_arr = np.column_stack([t, a['lx'], a['ly'], a['lyaw'], a['lspeed']])
+    craft_arr = np.column_stack([t, a['x'], a['y']])
+    tg, gap, xte = mission_metrics.gap_and_cross_track(craft_arr, lead_arr)
+    gap_full = np.full(len(t), np.nan)
+    xte_full = np.full(len(t), np.nan)
+    idx = np.searchsorted(t, tg)
+    gap_full[idx] = gap
+    xte_full[idx] = xte
+    return MissionResult(
+        config=cfg, t=t,
+        craft={k: a[k] for k in ('x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r')},
+        lead={'x': a['lx'], 'y': a['ly'], 'yaw': a['lyaw'], 'speed': a['lspeed']},
+        lead_estimate={'x': a['ex'], 'y': a['ey'], 'speed': a['espeed']},
+        refs={'speed': a['speed_ref'], 'heading': a['heading_ref'], 'throttle_limit': a['limit'],
+              'gap': a['rgap'], 'cross_track': a['rxte']},
+        commands={'throttle': a['throttle'], 'steer': a['steer'], 'heading_error': a['herr']},
+        mode=rec_mode, failsafe=rec_fs,
+        sea={'phase': a['phase'], 'hit': a['hit'].astype(bool), 'ventilated': a['vent'].astype(bool),
+             'height': a['height']},
+        hits_by_sector={k: np.asarray(v, dtype=int) for k, v in rec_hits.items()},
+        gap=gap_full, cross_track=xte_full, capsized=craft.capsized,
+        ingest_counters=ingest.diagnostics(steps * dt), diagnostics=rec_diag)
