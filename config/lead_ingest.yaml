@@ -1,0 +1,29 @@
+# pwc_autopilot_ros lead_ingest: every parameter at its default.
+# Generated from pwc_autopilot_ros/parameters.py: python -m pwc_autopilot_ros.parameters
+lead_ingest:
+  ros__parameters:
+    datum_lat: 57.6  # [deg]
+    datum_lon: 11.6  # [deg]
+    rate: 20.0  # [Hz]
+    inputs:
+      fix: true
+      velocity: true
+      odom: false
+      pose: true
+    accept_unstamped: true
+    filter:
+      accel_noise: 0.3  # [m/s^2]
+      position_noise: 1.5  # [m]
+      min_position_noise: 0.1  # [m]
+      velocity_noise: 0.5  # [m/s]
+      initial_velocity_sigma: 5.0  # [m/s]
+      gate_probability: 0.9999
+      gate_reinit_count: 4
+      max_lead_speed: 25.0  # [m/s]
+      course_speed_threshold: 0.5  # [m/s]
+      course_sigma_factor: 2.5
+    lead_timeout: 3.0  # [s]
+    validation:
+      future_tolerance: 0.1  # [s]
+      max_age: 2.0  # [s]
+      max_range: 50000.0  # [m]

@@ -1,0 +1,370 @@
+"""ROS parameters of the four autopilot nodes, and the logic's parameter dataclasses built from them.
+
+Pure Python (no rclpy): each node declares ``<NODE>_PARAMS`` (a tuple of
+``ParamSpec``) and builds its logic from the validated values dict with
+``build_<node>(values)``. Defaults come from the logic's dataclasses, so a
+default changed there is the node's default too (config/<node>.yaml must then
+follow: tests/test_configs.py says so).
+
+Naming: the contract's names are flat (reference_generator ``leash_distance``,
+``leash_min``, ``leash_max``, ``speed_max``, ``autostart``; lead_ingest
+``lead_timeout``; heading_controller ``steer_limit_deg``; every node
+``datum_lat``, ``datum_lon``); the other members of a nested parameter set are
+dotted (``leash.k_gap``, ``filter.accel_noise``), which a params file writes
+as nested keys. Both controllers call their input-staleness timeout
+``cmd_timeout`` (the logic's ``stale_timeout``).
+
+A cross-field rule the logic insists on (leash_min < leash_distance <
+leash_max, rough_exit_height <= rough_enter_height) is checked by
+``build_*``, which raises ParameterError naming the parameter, so a bad
+combination is refused with one line at start-up and at a runtime set.
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Dict, Iterable, Mapping, Optional, Tuple
+
+from pwc_msgs_py.params import ParamSpec, ParameterError, datum_specs
+
+from .breadcrumbs import BreadcrumbParams
+from .guidance import GuidanceParams
+from .heading_controller import GainsMode as HeadingGainsMode, HeadingControllerParams
+from .lead_filter import LeadFilterParams
+from .lead_validation import LeadValidationParams
+from .leash import LeashParams
+from .reference_generator import ReferenceGeneratorParams
+from .sea_state import SeaStateParams
+from .sea_strategy import SeaStrategyParams
+from .surge_controller import GainsMode as SurgeGainsMode, SurgeControllerParams
+
+# A field table row: field -> (ROS name or None = prefix + field, description, unit, min, max)
+# (for str fields min is the tuple of choices and max is None; for bools both are None).
+_Row = Tuple[Optional[str], str, str, object, Optional[float]]
+
+
+def _group(cls, prefix: str, rows: Mapping[str, _Row], skip: Iterable[str] = (),
+           dynamic: bool = True) -> Tuple[ParamSpec, ...]:
+    """ParamSpecs for the fields of dataclass cls, defaults from the dataclass."""
+    defaults = cls()
+    specs = []
+    for f in dataclasses.fields(cls):
+        if f.name in skip or dataclasses.is_dataclass(getattr(defaults, f.name)):
+            continue
+        if f.name not in rows:
+            # a field added to the logic and not yet given a range here: exposed with a
+            # generous range around its default, so it is still a (documented) parameter
+            specs.append(_fallback_spec(prefix + f.name, getattr(defaults, f.name), dynamic))
+            continue
+        name, desc, unit, lo, hi = rows[f.name]
+        default = getattr(defaults, f.name)
+        name = name or prefix + f.name
+        if isinstance(default, str):
+            specs.append(ParamSpec(name, default, desc, unit, choices=tuple(lo), dynamic=dynamic))
+        elif isinstance(default, bool):
+            specs.append(ParamSpec(name, default, desc, unit, dynamic=dynamic))
+        else:
+            specs.append(ParamSpec(name, default, desc, unit, min=lo, max=hi, dynamic=dynamic))
+    return tuple(specs)
+
+
+def _fallback_spec(name: str, default, dynamic: bool) -> ParamSpec:
+    desc = '(no documented range yet: see the logic dataclass)'
+    if isinstance(default, bool):
+        return ParamSpec(name, default, desc, dynamic=dynamic)
+    if isinstance(default, (int, float)):
+        lo, hi = (0, 10 * max(abs(default), 1)) if default >= 0 else (10 * default, 0)
+        return ParamSpec(name, default, desc, min=lo, max=hi, dynamic=dynamic)
+    if isinstance(default, str):
+        return ParamSpec(name, default, desc, choices=(default,), dynamic=dynamic)
+    raise TypeError(f'{name}: cannot expose {default!r} as a parameter')
+
+
+def _values_for(cls, prefix: str, values: Mapping[str, object], renames: Mapping[str, str] = (),
+                **extra):
+    """cls(**fields) from values (field f <- values[renames.get(f, prefix + f)])."""
+    renames = dict(renames)
+    kw = {}
+    for f in dataclasses.fields(cls):
+        key = renames.get(f.name, prefix + f.name)
+        if key in values:
+            kw[f.name] = values[key]
+    kw.update(extra)
+    return cls(**kw)
+
+
+def _node_rate(default: float = 20.0, what: str = 'output') -> ParamSpec:
+    return ParamSpec('rate', default, f'{what} rate on the node clock (simulated time under use_sim_time)',
+                     'Hz', min=1.0, max=200.0, dynamic=False)
+
+
+# ------------------------------------------------------------------ lead_ingest
+_FILTER_ROWS: Dict[str, _Row] = {
+    'accel_noise': (None, 'process noise of the constant-velocity filter, white acceleration 1-sigma',
+                    'm/s^2', 0.01, 10.0),
+    'position_noise': (None, 'fix noise used when a fix comes without covariance (1-sigma)', 'm', 0.05, 50.0),
+    'min_position_noise': (None, 'floor on the fix noise (1-sigma)', 'm', 0.01, 10.0),
+    'velocity_noise': (None, 'noise of a velocity measurement (1-sigma)', 'm/s', 0.01, 10.0),
+    'initial_velocity_sigma': (None, 'velocity 1-sigma at initialisation', 'm/s', 0.1, 50.0),
+    'gate_probability': (None, 'chi-square (2 dof) Mahalanobis gate probability', '', 0.9, 0.9999999),
+    'gate_reinit_count': (None, 'consecutive mutually consistent gate rejections that re-initialise the filter',
+                          '', 2, 100),
+    'max_lead_speed': (None, 'fastest credible lead speed (velocity measurements above it are rejected)',
+                       'm/s', 1.0, 100.0),
+    'course_speed_threshold': (None, 'course over ground frozen below this speed', 'm/s', 0.0, 5.0),
+    'course_sigma_factor': (None, 'course frozen below this many 1-sigma of the speed estimate', '', 0.0, 10.0),
+    'lead_timeout': ('lead_timeout', 'no accepted lead measurement for this long: lead lost (contract)',
+                     's', 0.1, 60.0),
+}
+_VALIDATION_ROWS: Dict[str, _Row] = {
+    'future_tolerance': (None, 'a stamp this far ahead of the node clock is still accepted', 's', 0.0, 10.0),
+    'max_age': (None, 'a measurement older than this on arrival is rejected', 's', 0.1, 60.0),
+    'max_range': (None, 'a position further than this from the datum is rejected', 'm', 100.0, 1e6),
+}
+LEAD_INGEST_PARAMS: Tuple[ParamSpec, ...] = datum_specs() + (
+    _node_rate(20.0, 'leash/lead'),
+    ParamSpec('inputs.fix', True, 'listen to lead/fix (sensor_msgs/NavSatFix)', dynamic=False),
+    ParamSpec('inputs.velocity', True, 'listen to lead/velocity (geometry_msgs/TwistStamped, ENU map)',
+              dynamic=False),
+    ParamSpec('inputs.odom', False, 'listen to lead/odom (nav_msgs/Odometry). Off by default: the simulated '
+              'lead boat publishes its truth there', dynamic=False),
+    ParamSpec('inputs.pose', True, 'listen to lead/pose (geometry_msgs/PoseStamped)', dynamic=False),
+    ParamSpec('accept_unstamped', True, 'a message stamped 0 (publisher sets no stamp) is taken as measured '
+              'on arrival instead of being rejected as too old'),
+) + _group(LeadFilterParams, 'filter.', _FILTER_ROWS) + _group(LeadValidationParams, 'validation.',
+                                                                  _VALIDATION_ROWS)
+
+
+def build_lead_ingest(values: Mapping[str, object]) -> Tuple[LeadFilterParams, LeadValidationParams]:
+    f = _values_for(LeadFilterParams, 'filter.', values, {'lead_timeout': 'lead_timeout'})
+    v = _values_for(LeadValidationParams, 'validation.', values)
+    return f, v
+
+
+# ------------------------------------------------------------------ reference_generator
+_RG_ROWS: Dict[str, _Row] = {
+    'autostart': ('autostart', 'engaged at start (contract; simulation configs set true)', '', None, None),
+    'odom_timeout': ('odom_timeout', 'craft odometry older than this: speed reference 0', 's', 0.05, 10.0),
+    'lead_timeout': ('lead_timeout', 'lead state older than this: lead_lost (lead_ingest stops publishing '
+                     'leash/lead after its own lead_timeout, see lead_message_timeout)', 's', 0.1, 60.0),
+    'sea_timeout': ('sea_timeout', 'wave height / period / direction older than this count as unknown (calm)',
+                    's', 0.5, 3600.0),
+    'track_smoothing_window': ('track_smoothing_window', 'breadcrumbs are the lead estimate averaged over this '
+                               'window, laid at its centre (half a window late); 0 = off', 's', 0.0, 30.0),
+}
+_LEASH_ROWS: Dict[str, _Row] = {
+    'leash_distance': ('leash_distance', 'gap setpoint along the lead track (contract)', 'm', 5.0, 500.0),
+    'leash_min': ('leash_min', 'below this gap or distance the speed reference is 0 (contract)', 'm', 1.0, 500.0),
+    'leash_max': ('leash_max', 'beyond this gap: catch up at speed_max (contract)', 'm', 5.0, 1000.0),
+    'speed_max': ('speed_max', 'highest speed reference (contract)', 'm/s', 0.5, 20.0),
+    'k_gap': (None, 'gap correction gain', '1/s', 0.0, 5.0),
+    'gap_correction_max': (None, 'saturation of the gap correction', 'm/s', 0.0, 10.0),
+    'speed_rate_up': (None, 'max rise rate of the speed reference', 'm/s^2', 0.05, 10.0),
+    'speed_rate_down': (None, 'max fall rate of the speed reference', 'm/s^2', 0.05, 20.0),
+    'coast_time_constant': (None, 'stopping distance per unit speed by drag only', 's', 0.1, 20.0),
+    'stop_margin': (None, 'extra distance kept in front of leash_min by the stopping limit', 'm', 0.0, 50.0),
+    'lead_decel_assumed': (None, 'lead braking assumed by the stopping limit', 'm/s^2', 0.1, 10.0),
+    'leash_min_hysteresis': (None, 'after leash_min: resume only above leash_min + this', 'm', 0.0, 20.0),
+    'smoothing_time_constant': (None, 'first-order low-pass of the follow / catch-up speed (not of the stopping '
+                                'limit or the leash_min rule)', 's', 0.0, 20.0),
+}
+_GUIDANCE_ROWS: Dict[str, _Row] = {
+    'lookahead': (None, 'line-of-sight lookahead distance Delta', 'm', 1.0, 100.0),
+    'ilos_gain': (None, 'integral gain sigma of integral LOS', '', 0.0, 2.0),
+    'max_crab_deg': (None, 'anti-windup limit of the integral crab angle', 'deg', 0.0, 80.0),
+    'pursuit_distance': (None, 'cross-track error beyond which pure pursuit is used', 'm', 1.0, 500.0),
+    'pursuit_exit_distance': (None, 'back to integral LOS below this cross-track error', 'm', 0.0, 500.0),
+    'max_dt': (None, 'longest integration step accepted', 's', 0.01, 5.0),
+}
+_TRACK_ROWS: Dict[str, _Row] = {
+    'min_spacing': (None, 'minimum distance between breadcrumbs of the lead track', 'm', 0.1, 20.0),
+    'max_points': (None, 'oldest breadcrumbs dropped beyond this many', '', 10, 100000),
+    'prune_behind': (None, 'breadcrumbs this far behind the craft are dropped', 'm', 5.0, 1000.0),
+    'search_back': (None, 'projection search window behind the last projection', 'm', 1.0, 1000.0),
+    'search_ahead': (None, 'projection search window ahead of the last projection', 'm', 1.0, 1000.0),
+}
+_SEA_STATE_ROWS: Dict[str, _Row] = {
+    'calm_max_height': (None, 'significant wave height up to this is calm', 'm', 0.0, 5.0),
+    'rough_enter_height': (None, 'significant wave height above this: rough (encounter strategies)', 'm',
+                           0.1, 10.0),
+    'rough_exit_height': (None, 'rough until the significant wave height falls below this', 'm', 0.0, 10.0),
+}
+_STRATEGY_ROWS: Dict[str, _Row] = {
+    'head_sea_speed': (None, 'slow speed into head and bow seas', 'm/s', 0.5, 10.0),
+    'hit_window': (None, 'fraction of the encounter period after a hit with the throttle capped', '', 0.0, 0.5),
+    'pre_hit_window': (None, 'fraction of the encounter period before a hit also capped', '', 0.0, 0.3),
+    'hit_throttle_ratio': (None, 'throttle cap in the hit window / steady-state throttle', '', 0.0, 1.0),
+    'sector_hysteresis_deg': (None, 'hysteresis on the encounter sector boundaries', 'deg', 0.0, 15.0),
+    'following_phase_target': (None, 'encounter phase r held behind a crest in following / quartering seas',
+                               '', 0.0, 0.999),
+    'phase_gain': (None, 'phase-hold gain', '1/s', 0.0, 5.0),
+    'phase_correction_max': (None, 'phase-hold speed correction limit', 'm/s', 0.0, 5.0),
+    'beam_ride_speed_fraction': (None, 'beam ride-between needs a phase speed below this * speed_max', '',
+                                 0.1, 1.0),
+    'beam_meet_aoa_deg': (None, '|angle of attack| of the bow-on zig-zag legs in beam seas', 'deg', 120.0, 180.0),
+    'bow_meet_aoa_deg': (None, '|angle of attack| held in bow seas', 'deg', 150.0, 180.0),
+    'turn_rate_efficiency': (None, 'achieved / Nomoto maximum yaw rate, for turn-time estimates', '', 0.1, 1.0),
+    'turn_settle_time': (None, 'added to each estimated turn time', 's', 0.0, 5.0),
+    'turn_margin': (None, 'start a turn to meet a wave this much earlier than estimated', 's', 0.0, 10.0),
+    'min_way_fraction': (None, 'share of the encounter period left to make way (turn-to-meet feasibility)', '',
+                         0.0, 0.9),
+    'phase_timeout': (None, 'a wave phase older than this is unknown', 's', 0.1, 60.0),
+}
+REFERENCE_GENERATOR_PARAMS: Tuple[ParamSpec, ...] = datum_specs() + (
+    _node_rate(20.0, 'reference'),
+    ParamSpec('lead_message_timeout', 0.5, 'no leash/lead message for this long: lead_lost (lead_ingest stops '
+              'publishing while the lead is lost)', 's', min=0.05, max=60.0),
+    ParamSpec('steer_limit_deg', 24.0, 'nozzle angle limit, for the turn-time estimates of the sea strategies',
+              'deg', min=1.0, max=45.0),
+) + _group(ReferenceGeneratorParams, '', _RG_ROWS) \
+  + _group(LeashParams, 'leash.', _LEASH_ROWS) \
+  + _group(GuidanceParams, 'guidance.', _GUIDANCE_ROWS) \
+  + _group(BreadcrumbParams, 'track.', _TRACK_ROWS) \
+  + _group(SeaStateParams, 'sea_state.', _SEA_STATE_ROWS) \
+  + _group(SeaStrategyParams, 'strategy.', _STRATEGY_ROWS, skip=('speed_max', 'steer_limit_deg'))
+
+
+def build_reference_generator(values: Mapping[str, object]) -> ReferenceGeneratorParams:
+    leash = _values_for(LeashParams, 'leash.', values, {k: k for k in
+                                                         ('leash_distance', 'leash_min', 'leash_max', 'speed_max')})
+    if not leash.leash_min < leash.leash_distance < leash.leash_max:
+        raise ParameterError('leash_distance', f'leash_min < leash_distance < leash_max is required, got '
+                             f'{leash.leash_min} / {leash.leash_distance} / {leash.leash_max} m')
+    sea = _values_for(SeaStateParams, 'sea_state.', values)
+    if sea.rough_exit_height > sea.rough_enter_height:
+        raise ParameterError('sea_state.rough_exit_height', 'must not exceed sea_state.rough_enter_height')
+    guidance = _values_for(GuidanceParams, 'guidance.', values)
+    if guidance.pursuit_exit_distance > guidance.pursuit_distance:
+        raise ParameterError('guidance.pursuit_exit_distance', 'must not exceed guidance.pursuit_distance')
+    strategy = _values_for(SeaStrategyParams, 'strategy.', values,
+                           {'speed_max': 'speed_max', 'steer_limit_deg': 'steer_limit_deg'})
+    track = _values_for(BreadcrumbParams, 'track.', values)
+    return _values_for(ReferenceGeneratorParams, '', values, leash=leash, guidance=guidance, track=track,
+                       sea_state=sea, strategy=strategy)
+
+
+# ------------------------------------------------------------------ surge_controller
+_SURGE_ROWS: Dict[str, _Row] = {
+    'gains_mode': (None, "'scheduled': pole placement (eq. 87-88) on Table 5, scheduled on surge speed; "
+                   "'tuned': kp_tuned / ki_tuned", '', tuple(m.value for m in SurgeGainsMode), None),
+    'zeta': (None, 'closed-loop damping for pole placement', '', 0.3, 3.0),
+    'omega_b': (None, 'closed-loop bandwidth for pole placement (eq. 86)', 'rad/s', 0.1, 20.0),
+    'kp_tuned': (None, "Kp when gains_mode is 'tuned'", '1/(m/s)', 0.0, 10.0),
+    'ki_tuned': (None, "Ki when gains_mode is 'tuned'", '1/m', 0.0, 10.0),
+    'feedforward': (None, 'add the Table 5 steady-state throttle of the speed reference', '', None, None),
+    'integral_limit': (None, 'max |Ki * integral|', 'throttle fraction', 0.0, 1.0),
+    'throttle_max': (None, 'upper throttle bound', 'fraction of full', 0.0, 1.0),
+    'turn_boost_max': (None, 'extra throttle at a large heading error (thesis 6.3.5)', 'fraction of full',
+                       0.0, 1.0),
+    'turn_boost_start_deg': (None, 'heading error where the turn boost starts', 'deg', 0.0, 180.0),
+    'turn_boost_full_deg': (None, 'heading error of the full turn boost', 'deg', 0.0, 180.0),
+    'landing_overshoot_max': (None, 'throttle cap after the jet lands, fraction above the pre-lift throttle', '',
+                              0.0, 1.0),
+    'landing_recovery_time': (None, 'longest the landing cap is held before it starts to rise', 's', 0.0, 60.0),
+    'landing_cap_rate': (None, 'rise rate of the landing cap after landing_recovery_time', '1/s', 0.001, 10.0),
+    'throttle_limit_timeout': (None, 'a pwc/ref/throttle_limit older than this is ignored', 's', 0.05, 10.0),
+    'stale_timeout': ('cmd_timeout', 'odometry or speed reference older than this: throttle 0', 's', 0.05, 10.0),
+    'max_dt': (None, 'longest integration step accepted', 's', 0.001, 1.0),
+}
+SURGE_CONTROLLER_PARAMS: Tuple[ParamSpec, ...] = datum_specs() + (
+    _node_rate(20.0, 'pwc/cmd/throttle'),
+) + _group(SurgeControllerParams, '', _SURGE_ROWS)
+
+
+def build_surge_controller(values: Mapping[str, object]) -> SurgeControllerParams:
+    return _values_for(SurgeControllerParams, '', values, {'stale_timeout': 'cmd_timeout'})
+
+
+# ------------------------------------------------------------------ heading_controller
+_HEADING_ROWS: Dict[str, _Row] = {
+    'steer_limit_deg': ('steer_limit_deg', 'nozzle angle limit; pwc/cmd/steer never goes beyond it (contract)',
+                        'deg', 1.0, 45.0),
+    'gains_mode': (None, "'scheduled': pole placement (eq. 83-86) on Table 4, scheduled on surge speed; "
+                   "'tuned': kp_tuned / ki_tuned / kd_tuned", '', tuple(m.value for m in HeadingGainsMode), None),
+    'zeta': (None, 'closed-loop damping for pole placement', '', 0.3, 3.0),
+    'omega_b': (None, 'closed-loop bandwidth for pole placement (eq. 86)', 'rad/s', 0.1, 20.0),
+    'kp_scale': (None, 'multiplier on the scheduled Kp', '', 0.0, 10.0),
+    'ki_scale': (None, 'multiplier on the scheduled Ki', '', 0.0, 10.0),
+    'kd_scale': (None, 'multiplier on the scheduled Kd', '', 0.0, 10.0),
+    'kp_tuned': (None, "Kp when gains_mode is 'tuned' (Table 6)", 'rad/rad', 0.0, 100.0),
+    'ki_tuned': (None, "Ki when gains_mode is 'tuned'", 'rad/(rad s)', 0.0, 100.0),
+    'kd_tuned': (None, "Kd (on the measured yaw rate) when gains_mode is 'tuned'", 'rad/(rad/s)', 0.0, 100.0),
+    'integral_zone_deg': (None, 'integrate only while |heading error| is below this', 'deg', 0.0, 180.0),
+    'integral_limit': (None, 'max |Ki * integral|', 'rad', 0.0, 0.8),
+    'stale_timeout': ('cmd_timeout', 'odometry or heading reference older than this: steer 0', 's', 0.05, 10.0),
+    'max_dt': (None, 'longest integration step accepted', 's', 0.001, 1.0),
+}
+HEADING_CONTROLLER_PARAMS: Tuple[ParamSpec, ...] = datum_specs() + (
+    _node_rate(20.0, 'pwc/cmd/steer'),
+) + _group(HeadingControllerParams, '', _HEADING_ROWS)
+
+
+def build_heading_controller(values: Mapping[str, object]) -> HeadingControllerParams:
+    return _values_for(HeadingControllerParams, '', values, {'stale_timeout': 'cmd_timeout'})
+
+
+def uncovered_fields() -> Dict[str, Tuple[str, ...]]:
+    """Dataclass fields that only have a fallback spec (no documented range yet): for the tests."""
+    out = {}
+    for cls, rows, skip in ((LeadFilterParams, _FILTER_ROWS, ()), (LeadValidationParams, _VALIDATION_ROWS, ()),
+                            (ReferenceGeneratorParams, _RG_ROWS, ()), (LeashParams, _LEASH_ROWS, ()),
+                            (GuidanceParams, _GUIDANCE_ROWS, ()), (BreadcrumbParams, _TRACK_ROWS, ()),
+                            (SeaStateParams, _SEA_STATE_ROWS, ()),
+                            (SeaStrategyParams, _STRATEGY_ROWS, ('speed_max', 'steer_limit_deg')),
+                            (SurgeControllerParams, _SURGE_ROWS, ()), (HeadingControllerParams, _HEADING_ROWS, ())):
+        d = cls()
+        missing = tuple(f.name for f in dataclasses.fields(cls)
+                        if f.name not in rows and f.name not in skip and not dataclasses.is_dataclass(getattr(d, f.name)))
+        if missing:
+            out[cls.__name__] = missing
+    return out
+
+
+# ------------------------------------------------------------------ config files
+NODE_PARAMS = {
+    'lead_ingest': LEAD_INGEST_PARAMS,
+    'reference_generator': REFERENCE_GENERATOR_PARAMS,
+    'surge_controller': SURGE_CONTROLLER_PARAMS,
+    'heading_controller': HEADING_CONTROLLER_PARAMS,
+}
+
+
+def _yaml_scalar(v) -> str:
+    if isinstance(v, bool):
+        return 'true' if v else 'false'
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str):
+        return v if v.isidentifier() and v not in ('true', 'false', 'null', 'yes', 'no', 'on', 'off') else repr(v)
+    if isinstance(v, (list, tuple)):
+        return '[' + ', '.join(_yaml_scalar(x) for x in v) + ']'
+    return str(v)
+
+
+def config_yaml(node: str) -> str:
+    """config/<node>.yaml: every parameter at its default, dotted names nested, with unit comments."""
+    lines = [f'# pwc_autopilot_ros {node}: every parameter at its default.',
+             '# Generated from pwc_autopilot_ros/parameters.py: python -m pwc_autopilot_ros.parameters',
+             f'{node}:', '  ros__parameters:']
+    opened = []
+    for s in NODE_PARAMS[node]:
+        *groups, leaf = s.name.split('.')
+        common = 0
+        while common < min(len(groups), len(opened)) and groups[common] == opened[common]:
+            common += 1
+        opened = opened[:common]
+        for g in groups[common:]:
+            lines.append('    ' + '  ' * len(opened) + f'{g}:')
+            opened.append(g)
+        unit = f'  # [{s.unit}]' if s.unit else ''
+        lines.append('    ' + '  ' * len(groups) + f'{leaf}: {_yaml_scalar(s.default)}{unit}')
+    return '\n'.join(lines) + '\n'
+
+
+if __name__ == '__main__':   # rewrite the four config files (run from the repository root)
+    import os
+    import sys
+    folder = sys.argv[1] if len(sys.argv) > 1 else 'config'
+    for _node in NODE_PARAMS:
+        with open(os.path.join(folder, f'{_node}.yaml'), 'w') as fh:
+            fh.write(config_yaml(_node))
+        print(os.path.join(folder, f'{_node}.yaml'))
