@@ -220,6 +220,12 @@ def run_node(factory: Callable[[], object], args=None) -> None:
         code = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         code = 0
+    except Exception:  # noqa: BLE001
+        # A signal can land while rclpy is inside a callback's C call ("Unable to
+        # convert call argument"): once shutdown was asked for, that is a clean stop.
+        if rclpy.ok():
+            raise  # a real fault: keep its traceback
+        code = 0
     finally:
         # A second Ctrl-C during shutdown (launch groups send two) must not
         # print a traceback.

@@ -449,21 +449,27 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
             stale_prev = n
     events.sort(key=lambda e: e['t'])
     # lead-lost episodes: when throttle reached zero, when following resumed
+    # An episode before the craft first followed is the start-up wait for the first
+    # fix, not a loss of the lead: it is kept, flagged, and not the "first" one.
+    following = {'wake', 'head', 'bow', 'beam', 'quartering', 'following'}
+    t_follow = next((tt for tt, mode in timeline if mode in following), None)
     episodes = []
     for k, (tt, mode) in enumerate(timeline):
         if mode != 'lead_lost':
             continue
         t_end = timeline[k + 1][0] if k + 1 < len(timeline) else None
-        ep = {'t_lost': tt, 'resumed_t': t_end, 'throttle_zero_t': None}
+        ep = {'t_lost': tt, 'resumed_t': t_end, 'throttle_zero_t': None,
+              'startup': t_follow is None or tt < t_follow}
         if len(ser.throttle):
             z = ser.throttle[(ser.throttle[:, 0] >= tt) & (ser.throttle[:, 1] <= 0.01)]
             if len(z) and (t_end is None or z[0, 0] <= t_end):
                 ep['throttle_zero_t'] = float(z[0, 0])
         episodes.append(ep)
     m['failsafe'] = {'lead_lost_episodes': episodes,
-                     'first_lead_lost': episodes[0] if episodes else {},'events': events,
+                     'first_lead_lost': next((e for e in episodes if not e['startup']), {}),
+                     'events': events,
                      'estop_on': sum(1 for e in events if e['kind'] == 'estop' and e['value']),
-                     'lead_lost': sum(1 for e in events if e['kind'] == 'mode' and e['value'] == 'lead_lost'),
+                     'lead_lost': sum(1 for e in episodes if not e['startup']),
                      'stale_commands': stale_prev}
     return m
 
