@@ -30,5 +30,5 @@ setup(
     description=open(os.path.join(here, 'package.xml')).read().split('<description>')[1].split('</description>')[0],
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
-    entry_points={'console_scripts': ['lead_ingest = pwc_autopilot_ros.lead_ingest_node:main', 'reference_generator = pwc_autopilot_ros.reference_generator_node:main', 'surge_controller = pwc_autopilot_ros.surge_controller_node:main', 'heading_controller = pwc_autopilot_ros.heading_controller_node:main', 'mavlink_bridge = pwc_autopilot_ros.mavlink_bridge_node:main']},
+    entry_points={'console_scripts': ['lead_ingest = pwc_autopilot_ros.lead_ingest_node:main', 'reference_generator = pwc_autopilot_ros.reference_generator_node:main', 'surge_controller = pwc_autopilot_ros.surge_controller_node:main', 'heading_controller = pwc_autopilot_ros.heading_controller_node:main', 'mavlink_bridge = pwc_autopilot_ros.mavlink_bridge_node:main', 'lead_wire = pwc_autopilot_ros.lead_wire_node:main']},
 )

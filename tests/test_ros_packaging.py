@@ -24,6 +24,7 @@ COLCON = str(Path(sys.executable).with_name('colcon'))
 LOOPBACK = {
     'mavlink_bridge': {'url': 'udpin:127.0.0.1:0'},
     'mavlink_vehicle': {'url': 'udpout:127.0.0.1:9'},
+    'lead_wire': {'url': 'udp:127.0.0.1:0'},
 }
 # a parameter each executable must refuse, and the text its error line must name
 BAD_PARAMETER = {
@@ -35,6 +36,7 @@ BAD_PARAMETER = {
     'plant': ('real_time_factor', '1000.0'),
     'lead_boat': ('path', 'spiral'),
     'mavlink_vehicle': ('signing_key_file', '123'),
+    'lead_wire': ('format', 'json'),
 }
 
 

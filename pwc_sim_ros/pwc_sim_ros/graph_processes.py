@@ -29,6 +29,7 @@ EXECUTABLES = {
     ('pwc_autopilot_ros', 'surge_controller'): 'pwc_autopilot_ros.surge_controller_node',
     ('pwc_autopilot_ros', 'heading_controller'): 'pwc_autopilot_ros.heading_controller_node',
     ('pwc_autopilot_ros', 'mavlink_bridge'): 'pwc_autopilot_ros.mavlink_bridge_node',
+    ('pwc_autopilot_ros', 'lead_wire'): 'pwc_autopilot_ros.lead_wire_node',
     ('pwc_sim_ros', 'plant'): 'pwc_sim_ros.plant_node',
     ('pwc_sim_ros', 'lead_boat'): 'pwc_sim_ros.lead_boat_node',
     ('pwc_sim_ros', 'mavlink_vehicle'): 'pwc_sim_ros.mavlink_vehicle_node',

@@ -1,0 +1,16 @@
+# pwc_autopilot_ros lead_wire: every parameter at its default.
+# The lead boat's NMEA 0183 (RMC/GGA/VTG/HDT) or Chalmers `C,utc,lat,lon` lines -> lead/fix, lead/velocity.
+lead_wire:
+  ros__parameters:
+    datum_lat: 57.60
+    datum_lon: 11.60
+    url: udp:127.0.0.1:10110        # udp:HOST:PORT (listen) | tcp:HOST:PORT (connect) | serial:/dev/ttyUSB0:4800
+    format: auto                    # nmea | chalmers | auto
+    require_checksum: true
+    uere: 3.0                       # m: fix sigma = GGA HDOP x uere
+    position_sigma: 2.5             # m: fix sigma without HDOP (RMC, Chalmers line)
+    latency: 0.0                    # s, subtracted from the receipt stamp
+    sentence_hold: 3.0              # s
+    partial_timeout: 0.25           # s
+    reconnect_period: 1.0           # s
+    fix_timeout: 3.0                # s
