@@ -46,6 +46,16 @@ mavlink_vehicle:
     capsize_roll_deg: 60.0
     # jet nozzle depth below the still waterline at rest [m] range [0.01, 1.0]
     nozzle_depth: 0.2
+    # simulated seconds per wall second range [0.05, 50.0]
+    real_time_factor: 1.0
+    # publish /clock (simulated time for use_sim_time nodes)
+    publish_clock: false
+    # /clock rate, simulated time [Hz] range [10.0, 1000.0]
+    clock_rate: 100.0
+    # hold simulated time at 0 until /clock has this many subscriptions (the scenario runner sets it to the number of use_sim_time nodes, so nothing misses the start) range [0, 1000]
+    clock_wait_subscribers: 0
+    # start anyway after this long waiting for clock_wait_subscribers [s (wall)] range [0.0, 600.0]
+    clock_wait_timeout: 30.0
     # pymavlink connection string of the vehicle end
     url: "udpout:127.0.0.1:14550"
     # serial baud rate (serial URLs only) [bit/s] range [1200, 4000000]
@@ -66,8 +76,6 @@ mavlink_vehicle:
     arm_on_start: false
     # arming is refused for this long after start (ArduPilot needs ~25 s) [s] range [0.0, 120.0]
     arming_delay: 0.0
-    # simulated seconds per wall second range [0.05, 20.0]
-    real_time_factor: 1.0
     # RCMAP_ROLL range [1, 18]
     steer_channel: 1
     # RCMAP_THROTTLE range [1, 18]
@@ -90,3 +98,7 @@ mavlink_vehicle:
     throttle_reversed: false
     # rate of sim/truth/odom and sim/mavlink/actuators [Hz] range [1.0, 100.0]
     truth_rate: 20.0
+    # rate of pwc/jet_ventilated and sea/wave_phase, simulated time (the plant's publish_rate) [Hz] range [1.0, 200.0]
+    sea_truth_rate: 50.0
+    # longest wait of the I/O thread for incoming bytes between plant steps [s (wall)] range [0.001, 0.05]
+    io_period: 0.005

@@ -122,3 +122,39 @@ def test_running_bridge_survives_fuzz_and_telemetry_still_flows(graph):
     assert bridge.alive() and vehicle.alive()
     assert 'Traceback' not in bridge.output(), bridge.output()[-3000:]
     assert bridge.stop() == 0
+
+
+def test_bridge_sends_nothing_to_a_stranger_on_its_port(graph):
+    """udpin: a sender of garbage and of other systems' frames never becomes a peer, so our
+    commands are not sent to it (pymavlink alone would add every sender to its peers)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from nav_msgs.msg import Odometry
+    from pwc_msgs_py import topics
+
+    port = free_port()
+    odom = graph.subscribe(topics.PWC_ODOM, Odometry)
+    diag = graph.subscribe(topics.DIAGNOSTICS, DiagnosticArray)
+    bridge = graph.start('pwc_autopilot_ros', 'mavlink_bridge', {'url': f'udpin:127.0.0.1:{port}',
+                                                                 'target_system': 1})
+    graph.start('pwc_sim_ros', 'mavlink_vehicle', {'url': f'udpout:127.0.0.1:{port}'})
+    assert graph.wait_for(lambda: len(odom) > 10 and diag_values(diag, 'mavlink_bridge').get('link') == 'up',
+                          30), bridge.output()[-2000:]
+    rng = random.Random(7)
+    foreign = vehicle_frames(30, sysid=42) + vehicle_frames(30, sysid=200, compid=1)
+    stranger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    stranger.bind(('127.0.0.1', 0))
+    stranger.settimeout(0.05)
+    received = 0
+    try:
+        t_end = time.monotonic() + 3.0
+        while time.monotonic() < t_end:
+            stranger.sendto(bytes(rng.randrange(256) for _ in range(rng.randrange(1, 80))), ('127.0.0.1', port))
+            stranger.sendto(rng.choice(foreign), ('127.0.0.1', port))
+            try:
+                received += len(stranger.recv(65535))
+            except socket.timeout:
+                pass
+    finally:
+        stranger.close()
+    assert received == 0
+    assert bridge.alive()

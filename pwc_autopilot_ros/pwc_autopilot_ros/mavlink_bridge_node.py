@@ -15,6 +15,19 @@ Failsafes (mavlink_link.LinkSupervisor): controller silence (cmd_timeout),
 pwc/estop, stale telemetry (odom_timeout) -> neutral steer and zero throttle
 are sent; vehicle heartbeat lost (link_timeout) -> nothing is forwarded and
 diagnostics say link lost; afterwards throttle ramps from zero.
+
+Time: everything that concerns the vehicle and the controllers is judged on
+the NODE's clock: cmd_timeout, link_timeout, odom_timeout, the throttle ramp,
+the command rate (rate_hz), our 1 Hz HEARTBEAT, command_ack_timeout and the
+start-up retries. Under use_sim_time that is simulated time (/clock), so the
+bridge behaves the same at any real-time factor (its inputs, the controllers'
+commands and the vehicle's telemetry, come at simulated rates too); without
+it, the steady (monotonic) clock, which runs at the rate of ROS time but
+never jumps. If the node clock goes backwards (a simulator restarted), every
+input is forgotten: the failsafe holds until fresh commands, telemetry and a
+vehicle HEARTBEAT arrive. Only what concerns the local socket stays on the
+steady wall clock: reconnect_period, the "poke" of a silent peer, the
+signing timestamp (which is wall time by the MAVLink spec) and its saving.
 """
 from __future__ import annotations
 
@@ -143,9 +156,16 @@ class _Pending:
 class LinkThread(threading.Thread):
     """Owns the pymavlink connection; everything MAVLink happens here."""
 
-    def __init__(self, p: Dict[str, object], publish_state: Callable, publish_fix: Callable, log):
+    def __init__(self, p: Dict[str, object], publish_state: Callable, publish_fix: Callable, log,
+                 clock: Callable[[], float] = time.monotonic, sim_time: bool = False):
         super().__init__(name='mavlink_io', daemon=True)
         self.p = p
+        # the node's clock (seconds) for every vehicle-facing time; see the module docstring
+        self.clock = clock
+        # longest wait for bytes (wall s): short under simulated time, where a wait computed in
+        # simulated seconds would be too long in wall seconds at a real-time factor above 1
+        self.max_wait = 0.002 if sim_time else 0.02
+        self._last_now: Optional[float] = None
         self.publish_state = publish_state
         self.publish_fix = publish_fix
         self.log = log
@@ -172,6 +192,7 @@ class LinkThread(threading.Thread):
             verifier = SignatureVerifier(self.key, initial_timestamp(self.ts_store.load()))
         self.receiver = FrameReceiver(p['target_system'], p['target_component'], verifier)
         self.conn = None
+        self._datagram_source = None   # sender of the datagram being parsed (udp)
         self.is_datagram = False
         self.pending: List[_Pending] = []
         self.stream_requests_due = False
@@ -182,10 +203,12 @@ class LinkThread(threading.Thread):
         self._was_up = False
         self._pos_new = False
         self._att_new = False
-        self._next_open = 0.0
-        self._next_cmd = 0.0
-        self._next_hb = 0.0
-        self._next_ts_save = 0.0
+        self._last_odom_stamp: Optional[float] = None
+        self._next_open = 0.0        # steady clock
+        self._next_poke = 0.0        # steady clock
+        self._next_ts_save = 0.0     # steady clock
+        self._next_cmd = 0.0         # node clock
+        self._next_hb = 0.0          # node clock
         self._next_start_action = 0.0
         self._start_attempts = 0
         self._start_todo: List[str] = []
@@ -270,7 +293,14 @@ class LinkThread(threading.Thread):
                 raise ConnectionError('EOF on TCP socket')
             return data
         if name == 'mavudp':
-            return conn.recv() or b''
+            # Read the socket ourselves: pymavlink's recv() adds every sender to the
+            # set of peers it writes to, so a stranger on the port would receive our
+            # commands. A peer is added only once it has sent an accepted frame.
+            try:
+                data, self._datagram_source = conn.port.recvfrom(65535)
+            except BlockingIOError:
+                return b''
+            return data
         data = conn.recv(4096)
         return data if isinstance(data, (bytes, bytearray)) else (data.encode('latin-1') if data else b'')
 
@@ -283,24 +313,38 @@ class LinkThread(threading.Thread):
             self._close(f'send failed: {e}')
 
     # -- the loop ----------------------------------------------------------------------
+    def _now(self) -> float:
+        """The node clock; a backwards jump (simulator restart) forgets every input and schedule."""
+        now = self.clock()
+        last = self._last_now
+        self._last_now = now
+        if last is not None and now < last - 1e-3:
+            self.counters['clock_jumps_back'] += 1
+            self.log.warning(f'node clock went back {last - now:.3f} s: inputs forgotten, failsafe until fresh')
+            self.sup.on_clock_reset()
+            self._next_cmd = self._next_hb = self._next_start_action = now
+            for pd in self.pending:
+                pd.deadline = now
+        return now
+
     def run(self) -> None:
         period = 1.0 / self.p['rate_hz']
         while not self._stop.is_set():
-            now = time.monotonic()
             try:
-                if self.conn is None and now >= self._next_open:
-                    self._open(now)
+                now = self._now()
+                steady = time.monotonic()
+                if self.conn is None and steady >= self._next_open:
+                    self._open(steady)
                 self._drain_inbox(now)
-                wait = max(0.0, min(self._next_cmd - now, 0.02))
+                wait = max(0.0, min(self._next_cmd - now, self.max_wait))
                 if self.conn is None:
                     time.sleep(min(wait if wait > 0 else 0.02, 0.02))
                     data = b''
                 else:
                     data = self._read(wait)
                 if data:
-                    self._on_bytes(data, time.monotonic())
-                now = time.monotonic()
-                self._periodic(now, period)
+                    self._on_bytes(data, self._now())
+                self._periodic(self._now(), period)
             except (OSError, ConnectionError) as e:
                 self._close(f'{type(e).__name__}: {e}')
             except Exception as e:  # never let the I/O thread die
@@ -358,8 +402,15 @@ class LinkThread(threading.Thread):
         pd.confirmation = min(255, pd.confirmation + 1)
 
     def _on_bytes(self, data: bytes, now: float) -> None:
+        accepted = False
         for m in self.receiver.feed(data, datagram=self.is_datagram):
+            accepted = True
             self._dispatch(m, now)
+        source, self._datagram_source = self._datagram_source, None
+        if accepted and source is not None and getattr(self.conn, 'udp_server', False):
+            # the sender of a frame from the target system (signed, when signing is on)
+            self.conn.clients.add(source)
+            self.conn.clients_last_alive[source] = time.time()
 
     def _dispatch(self, m, now: float) -> None:
         t = m.get_type()
@@ -400,6 +451,12 @@ class LinkThread(threading.Thread):
         self._pos_new = self._att_new = False
         self.sup.on_telemetry(now)
         stamp = self._ros_now()
+        if self._last_odom_stamp is not None and abs(stamp - self._last_odom_stamp) < 1e-9:
+            # the same ROS-clock instant as the last one (simulated time held at its start while the
+            # stream requests are answered): no two pwc/odom with one stamp
+            self.counters['odom_same_stamp_skipped'] += 1
+            return
+        self._last_odom_stamp = stamp
         state = self.telemetry.craft_state(stamp)
         if state is not None:
             self.publish_state(state)
@@ -436,16 +493,20 @@ class LinkThread(threading.Thread):
             cmd = self.sup.command(now)
             if cmd.forward and self.conn is not None:
                 self._send_command(cmd.throttle, cmd.steer)
-        # our heartbeat, 1 Hz, only while healthy
+        # our heartbeat, 1 Hz (node clock), only while healthy
+        steady = time.monotonic()
         if now >= self._next_hb:
             self._next_hb = now + 1.0
             if self.conn is not None and self.sup.heartbeat_allowed(now):
                 self._send(self.conn.mav.heartbeat_send, 6, 8, 0, 0, 4)
                 self.counters['heartbeats_sent'] += 1
-            elif self.conn is not None and not self.sup.link_up:
-                # nothing heard: poke the peer (not a heartbeat) so that a udpin peer learns our address
-                self._request_streams(now, only_poke=True)
-                self.counters['pokes_sent'] += 1
+                self._next_poke = steady + 1.0
+        if self.conn is not None and not self.sup.link_up and steady >= self._next_poke:
+            # nothing heard: poke the peer (not a heartbeat) so that a udpin peer learns our address
+            # (1 Hz of the steady clock: a simulated clock may not be running yet)
+            self._next_poke = steady + 1.0
+            self._request_streams(now, only_poke=True)
+            self.counters['pokes_sent'] += 1
         # command retries
         for pd in list(self.pending):
             if now >= pd.deadline:
@@ -465,8 +526,8 @@ class LinkThread(threading.Thread):
             s = self.conn.mav.signing
             s.timestamp = max(s.timestamp, timestamp_now(), self.receiver.verifier.timestamp)
             self.receiver.verifier.advance(s.timestamp)
-            if now >= self._next_ts_save:
-                self._next_ts_save = now + self.p['signing_timestamp_save_period']
+            if steady >= self._next_ts_save:
+                self._next_ts_save = steady + self.p['signing_timestamp_save_period']
                 self._save_timestamp()
         self._update_snapshot(now)
 
@@ -586,8 +647,13 @@ class MavlinkBridgeNode(Node):
         self.diag = DiagnosticsPublisher(self)
         self.pub_odom = self.create_publisher(Odometry, topics.PWC_ODOM, publisher_qos(topics.PWC_ODOM))
         self.pub_fix = self.create_publisher(NavSatFix, topics.PWC_FIX, publisher_qos(topics.PWC_FIX))
+        # Timeouts, rates and the ramp run on the node clock: simulated time under use_sim_time,
+        # else the steady clock (see the module docstring).
+        sim_time = bool(self.get_parameter('use_sim_time').value)
+        self._io_clock = (lambda: now_seconds(self)) if sim_time else time.monotonic
         try:
-            self.io = LinkThread(p, self._publish_state, self._publish_fix, self.get_logger())
+            self.io = LinkThread(p, self._publish_state, self._publish_fix, self.get_logger(),
+                                 clock=self._io_clock, sim_time=sim_time)
         except SigningKeyError as e:
             raise ParameterError('signing_key_file', str(e)) from None
         self.io.ros_clock = lambda: now_seconds(self)
@@ -609,10 +675,10 @@ class MavlinkBridgeNode(Node):
 
     # -- inputs ------------------------------------------------------------------------
     def _on_throttle(self, msg):
-        self.io.put(('throttle', time.monotonic(), msg.data))
+        self.io.put(('throttle', self._io_clock(), msg.data))
 
     def _on_steer(self, msg):
-        self.io.put(('steer', time.monotonic(), msg.data))
+        self.io.put(('steer', self._io_clock(), msg.data))
 
     def _on_estop(self, msg):
         self.io.put(('estop', bool(msg.data)))

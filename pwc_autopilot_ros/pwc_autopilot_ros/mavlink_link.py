@@ -1,6 +1,8 @@
 """Link supervision of the MAVLink bridge: what is safe to send, and what came in (no rclpy).
 
-Three pieces, each driven with explicit (monotonic) times so tests need no clock:
+Three pieces, each driven with explicit times so tests need no clock (the
+bridge passes its node clock: simulated time under use_sim_time, else the
+steady clock; every timeout and rate below is in seconds of that clock):
 
 - FrameReceiver: the bridge's whole parse path. Bytes in, accepted messages
   out. Garbage bytes, truncated frames, CRC errors, unknown message ids,
@@ -245,6 +247,16 @@ class LinkSupervisor:
     def on_telemetry(self, t: float) -> None:
         """A position/attitude update that feeds pwc/odom arrived."""
         self._odom_time = t
+
+    def on_clock_reset(self) -> None:
+        """The clock went backwards: forget every input time (failsafe until fresh inputs arrive)."""
+        self._hb_time = None
+        self._throttle = None
+        self._steer = None
+        self._odom_time = None
+        self._ramp_limit = 0.0
+        self._ramp_time = None
+        self.counters.count('clock_resets')
 
     # -- state -------------------------------------------------------------------------
     def heartbeat_age(self, t: float) -> float:

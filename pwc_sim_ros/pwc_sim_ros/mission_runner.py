@@ -8,8 +8,9 @@ What happens (`run_mission`):
    to every contract topic and writes OUT/<name>.mcap.
 3. The nodes start as `python -m <module> --ros-args --params-file ...`, the
    same thing `ros2 run` starts; every node but the plant uses simulated time.
-   The plant starts last, once the other nodes are in the graph, and then
-   publishes /clock at the real-time factor.
+   The plant (with --via-mavlink: the simulated MAVLink craft) starts last,
+   once the other nodes are in the graph, and then publishes /clock at the
+   real-time factor.
 4. Until the scenario's duration (simulated) has passed: operator events at
    their simulated times, a live progress line on a terminal, and a check
    that every node is alive. A node that exits ends the run with a failure.
@@ -118,6 +119,13 @@ def run_mission(sc: Scenario, out_dir, real_time_factor: Optional[float] = None,
         port = _free_udp_port()
         params['mavlink_bridge'].setdefault('url', f'udpin:127.0.0.1:{port}')
         params['mavlink_vehicle'].setdefault('url', f'udpout:127.0.0.1:{port}')
+        # The simulated link as fast as the direct chain: telemetry (pwc/odom) at the plant's 50 Hz and
+        # commands at 50 Hz (the bridge's defaults, 10 Hz telemetry and 20 Hz commands, are what a
+        # radio link carries; resampling the controllers' 20 Hz at 20 Hz adds up to a period of lag),
+        # the vehicle's I/O thread polling at 2 ms wall (8 ms simulated at factor 4).
+        params['mavlink_bridge'].setdefault('telemetry_rate_hz', 50.0)
+        params['mavlink_bridge'].setdefault('rate_hz', 50.0)
+        params['mavlink_vehicle'].setdefault('io_period', 0.002)
     missing = [n for n in params if not module_available(EXECUTABLES[(PACKAGE_OF[n], n)])]
     if missing:
         raise RuntimeError(f'node(s) not available in this tree: {", ".join(missing)} '
@@ -130,9 +138,9 @@ def run_mission(sc: Scenario, out_dir, real_time_factor: Optional[float] = None,
     os.environ.pop('RMW_IMPLEMENTATION', None)
 
     sim_name = 'mavlink_vehicle' if 'mavlink_vehicle' in params else 'plant'
-    if sim_name == 'plant':
-        # simulated time starts once every other node (and the recorder) listens to /clock
-        params['plant'].setdefault('clock_wait_subscribers', len(params))
+    # simulated time starts once every other node (and the recorder) listens to /clock
+    # (both simulators, the plant and the simulated MAVLink craft, hold it until then)
+    params[sim_name].setdefault('clock_wait_subscribers', len(params))
     cfg = config_dir()
     argvs: Dict[str, List[str]] = {}
     for name, values in params.items():

@@ -3,9 +3,11 @@
 A thin shell over plant_setup.SimulatedCraft. A steady wall-clock timer steps
 the plant in fixed RK4 steps so that simulated time runs real_time_factor
 times faster than the wall; with publish_clock it publishes /clock, and every
-other node runs on it with use_sim_time. Commands that are not finite or are
-out of range are ignored and counted; a command older than cmd_timeout, or
-pwc/estop, means zero throttle and a centred nozzle.
+other node runs on it with use_sim_time. Simulated time, /clock and the sea
+truth come from sim_time (shared with the simulated MAVLink craft).
+Commands that are not finite or are out of range are ignored and counted;
+a command older than cmd_timeout, or pwc/estop, means zero throttle and a
+centred nozzle.
 """
 from __future__ import annotations
 
@@ -14,34 +16,33 @@ import time
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rosgraph_msgs.msg import Clock as ClockMsg
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import NavSatFix
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Float64
 
 from pwc_msgs_py import topics
-from pwc_msgs_py.frames import steer_topic_to_model, wrap_angle
+from pwc_msgs_py.frames import steer_topic_to_model
 from pwc_msgs_py.geodesy import LocalTangentPlane
-from pwc_msgs_py.messages import boolean, float64, navsatfix, odometry, stamp_from_seconds
+from pwc_msgs_py.messages import navsatfix, odometry
 from pwc_msgs_py.node_support import DiagnosticsPublisher, declare_parameters, run_node, subscribe_estop
 from pwc_msgs_py.params import ParamSpec, datum_specs
 from pwc_msgs_py.qos import data_subscription_qos, publisher_qos
 
 from .plant_setup import PLANT_MODEL_SPECS, SimulatedCraft
+from .sim_time import SIM_TIME_SPECS, ClockPublisher, SeaTruthPublisher, SimulatedTime
+
+_SIM_TIME = {s.name: s for s in SIM_TIME_SPECS}
 
 PARAMS = datum_specs() + PLANT_MODEL_SPECS + (
-    ParamSpec('real_time_factor', 1.0, 'simulated seconds per wall second', min=0.05, max=50.0, dynamic=False),
-    ParamSpec('publish_clock', False, 'publish /clock (simulated time for use_sim_time nodes)', dynamic=False),
+    _SIM_TIME['real_time_factor'],
+    _SIM_TIME['publish_clock'],
     ParamSpec('publish_rate', 50.0, 'pwc/odom rate, simulated time', 'Hz', min=1.0, max=200.0, dynamic=False),
     ParamSpec('fix_rate', 10.0, 'pwc/fix rate, simulated time', 'Hz', min=0.1, max=50.0, dynamic=False),
-    ParamSpec('clock_rate', 100.0, '/clock rate, simulated time', 'Hz', min=10.0, max=1000.0, dynamic=False),
+    _SIM_TIME['clock_rate'],
     ParamSpec('cmd_timeout', 0.5, 'a command older than this is treated as zero throttle', 's',
               min=0.05, max=10.0),
-    ParamSpec('clock_wait_subscribers', 0, 'hold simulated time at 0 until /clock has this many subscriptions '
-              '(the scenario runner sets it to the number of use_sim_time nodes, so nothing misses the start)',
-              min=0, max=1000, dynamic=False),
-    ParamSpec('clock_wait_timeout', 30.0, 'start anyway after this long waiting for clock_wait_subscribers',
-              's (wall)', min=0.0, max=600.0, dynamic=False),
+    _SIM_TIME['clock_wait_subscribers'],
+    _SIM_TIME['clock_wait_timeout'],
     ParamSpec('tick', 0.01, 'wall-clock period of the stepping timer', 's', min=0.001, max=0.1, dynamic=False),
 )
 
@@ -61,10 +62,8 @@ class PlantNode(Node):
 
         self.pub_odom = self.create_publisher(Odometry, topics.PWC_ODOM, publisher_qos(topics.PWC_ODOM))
         self.pub_fix = self.create_publisher(NavSatFix, topics.PWC_FIX, publisher_qos(topics.PWC_FIX))
-        self.pub_vent = self.create_publisher(Bool, topics.JET_VENTILATED, publisher_qos(topics.JET_VENTILATED))
-        self.pub_clock = self.create_publisher(ClockMsg, topics.CLOCK, 10) if self.publish_clock else None
-        self.pub_sea = {name: self.create_publisher(Float64, name, publisher_qos(name)) for name in
-                        (topics.WAVE_DIRECTION, topics.WAVE_PERIOD, topics.WAVE_HEIGHT, topics.WAVE_PHASE)}
+        self.clock_pub = ClockPublisher(self, p['clock_rate'], self.craft.dt, self.t0) if self.publish_clock else None
+        self.sea = SeaTruthPublisher(self, self.craft, p)
 
         sub_qos = data_subscription_qos()
         self.create_subscription(Float64, topics.CMD_THROTTLE, self._on_throttle, sub_qos)
@@ -84,16 +83,13 @@ class PlantNode(Node):
         dt = self.craft.dt
         self.steps_per_publish = max(1, round(1.0 / (p['publish_rate'] * dt)))
         self.steps_per_fix = max(1, round(1.0 / (p['fix_rate'] * dt)))
-        self.steps_per_clock = max(1, round(1.0 / (p['clock_rate'] * dt)))
         self.steps = 0
         # catch up after a scheduling stall of up to 0.25 s wall; beyond that, slip
         self.max_steps_per_tick = max(10, int(0.25 * self.rtf / dt) + 1)
-        self.wall_start = time.monotonic()
-        self.sim_start = 0.0
         # Hold simulated time at 0 until every use_sim_time node listens to /clock (clock_wait_subscribers).
-        self.waiting = self.pub_clock is not None and p['clock_wait_subscribers'] > 0
-        self.wait_deadline = self.wall_start + p['clock_wait_timeout']
-        self.wait_matched_at = None
+        self.sim_time = SimulatedTime(self.rtf, time.monotonic(), hold=self.clock_pub is not None,
+                                      wait_subscribers=p['clock_wait_subscribers'],
+                                      wait_timeout=p['clock_wait_timeout'])
         self._publish_sea_state()
         self._publish_state()
         self.create_timer(p['tick'], self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -136,28 +132,21 @@ class PlantNode(Node):
 
     # -- stepping ----------------------------------------------------------------
     def _on_tick(self):
-        if self.waiting:
-            now = time.monotonic()
-            if self.wait_matched_at is None and \
-                    self.pub_clock.get_subscription_count() >= self.params['clock_wait_subscribers']:
-                self.wait_matched_at = now
-            ready = self.wait_matched_at is not None and now - self.wait_matched_at >= 0.5
-            if not ready and now < self.wait_deadline:
-                return
-            if not ready:
-                self.get_logger().warn('clock_wait_subscribers not reached; starting simulated time anyway')
-            self.waiting = False
-            self.wall_start = time.monotonic()
-            self.sim_start = self.craft.time
-        target = self.sim_start + (time.monotonic() - self.wall_start) * self.rtf
+        st = self.sim_time
+        held = st.waiting
+        count = self.clock_pub.subscription_count if self.clock_pub is not None else (lambda: 0)
+        target = st.target(time.monotonic(), count, sim_now=self.craft.time)
+        if target is None:
+            return
+        if held and st.started_without_subscribers:
+            self.get_logger().warn('clock_wait_subscribers not reached; starting simulated time anyway')
         dt = self.craft.dt
         n = 0
         while self.craft.time + 0.5 * dt <= target:
             if n >= self.max_steps_per_tick:
                 # Cannot keep up: let simulated time fall behind rather than run away.
                 self.diag.count('overruns')
-                self.wall_start = time.monotonic()
-                self.sim_start = self.craft.time
+                st.slip(time.monotonic(), self.craft.time)
                 break
             self._step_once()
             n += 1
@@ -180,10 +169,8 @@ class PlantNode(Node):
             self._publish_sea_state()   # waves.start_time reached: the sea turns rough now
         if self.craft.wave_hit:
             self.hits += 1
-        if self.pub_clock is not None and self.steps % self.steps_per_clock == 0:
-            c = ClockMsg()
-            c.clock = stamp_from_seconds(self.t0 + self.craft.time)
-            self.pub_clock.publish(c)
+        if self.clock_pub is not None:
+            self.clock_pub.on_time(self.craft.time)
         if self.steps % self.steps_per_publish == 0:
             self._publish_state()
         if self.steps % self.steps_per_fix == 0:
@@ -193,10 +180,7 @@ class PlantNode(Node):
     def _publish_state(self):
         s = self.craft.state_enu(self.t0)
         self.pub_odom.publish(odometry(s))
-        self.pub_vent.publish(boolean(self.craft.jet_ventilated))
-        phase = self.craft.wave_phase
-        if phase is not None:
-            self.pub_sea[topics.WAVE_PHASE].publish(float64(phase))
+        self.sea.publish_state_truth()
         self.roll_max = max(self.roll_max, abs(s.roll))
         self.pitch_max = max(self.pitch_max, abs(s.pitch))
         d = self.diag
@@ -226,11 +210,7 @@ class PlantNode(Node):
         self.pub_fix.publish(navsatfix(s.t, lat, lon, alt, sigma=0.01, frame_id='base_link'))
 
     def _publish_sea_state(self):
-        p = self.params
-        height = p['waves.height'] if self.craft.waves_active else 0.0
-        self.pub_sea[topics.WAVE_HEIGHT].publish(float64(height))
-        self.pub_sea[topics.WAVE_PERIOD].publish(float64(p['waves.period']))
-        self.pub_sea[topics.WAVE_DIRECTION].publish(float64(wrap_angle(p['waves.direction'])))
+        self.sea.publish_sea_state()
 
 
 def main(args=None):

@@ -1,0 +1,155 @@
+"""Simulated time and sea truth, shared by the two simulators (`plant` and `mavlink_vehicle`).
+
+Both nodes own a plant that they step in fixed RK4 steps so that simulated
+time runs real_time_factor times faster than the wall, and, with
+publish_clock, both are the one source of /clock for every use_sim_time node.
+What they have in common lives here so that the two behave alike:
+
+- SIM_TIME_SPECS: the parameters real_time_factor, publish_clock, clock_rate,
+  clock_wait_subscribers, clock_wait_timeout (same names, defaults and ranges
+  in both nodes).
+- SimulatedTime (pure, no rclpy): the wall-clock -> simulated-time mapping.
+  Simulated time is held at its start value until /clock has
+  clock_wait_subscribers subscriptions (plus 0.5 s for discovery to settle)
+  or clock_wait_timeout passes; then target(wall) = sim_start + (wall -
+  wall_start) * rtf. A simulator that cannot keep up calls slip(): simulated
+  time then falls behind instead of running away.
+- ClockPublisher: /clock at clock_rate (simulated time), published as the
+  plant steps.
+- SeaTruthPublisher: the sea truth of the contract, sea/wave_height,
+  sea/wave_period, sea/wave_direction (transient-local: on start, every wall
+  second and when waves.start_time is reached), sea/wave_phase and
+  pwc/jet_ventilated (with the craft state).
+
+The two publisher classes are node-side helpers (rclpy and message types are
+imported when one is built, never at module import).
+"""
+from __future__ import annotations
+
+from typing import Callable, Optional
+
+from pwc_msgs_py.params import ParamSpec
+
+SIM_TIME_SPECS = (
+    ParamSpec('real_time_factor', 1.0, 'simulated seconds per wall second', min=0.05, max=50.0, dynamic=False),
+    ParamSpec('publish_clock', False, 'publish /clock (simulated time for use_sim_time nodes)', dynamic=False),
+    ParamSpec('clock_rate', 100.0, '/clock rate, simulated time', 'Hz', min=10.0, max=1000.0, dynamic=False),
+    ParamSpec('clock_wait_subscribers', 0, 'hold simulated time at 0 until /clock has this many subscriptions '
+              '(the scenario runner sets it to the number of use_sim_time nodes, so nothing misses the start)',
+              min=0, max=1000, dynamic=False),
+    ParamSpec('clock_wait_timeout', 30.0, 'start anyway after this long waiting for clock_wait_subscribers',
+              's (wall)', min=0.0, max=600.0, dynamic=False),
+)
+
+SETTLE_AFTER_MATCH = 0.5    # wall s between /clock reaching its subscriber count and the start
+
+
+class SimulatedTime:
+    """Simulated time at a real-time factor, held at the start until /clock has its subscribers.
+
+    All times given to it are wall seconds of one monotonic clock (time.monotonic()).
+    hold: hold simulated time until wait_subscribers subscriptions (publish_clock and
+    clock_wait_subscribers > 0 in the nodes).
+    """
+
+    def __init__(self, real_time_factor: float, wall_now: float, hold: bool = False,
+                 wait_subscribers: int = 0, wait_timeout: float = 30.0, sim_start: float = 0.0):
+        self.rtf = float(real_time_factor)
+        self.wait_subscribers = int(wait_subscribers)
+        self.waiting = bool(hold) and self.wait_subscribers > 0
+        self.wait_deadline = wall_now + float(wait_timeout)
+        self.wait_matched_at: Optional[float] = None
+        self.started_without_subscribers = False
+        self.wall_start = wall_now
+        self.sim_start = float(sim_start)
+        self.slips = 0
+
+    def target(self, wall_now: float, subscriber_count: Callable[[], int] = lambda: 0,
+               sim_now: Optional[float] = None) -> Optional[float]:
+        """The simulated time the plant should have reached at wall_now; None while held.
+
+        sim_now: the plant's time, from which simulated time starts when the hold ends
+        (default: where it was held).
+        """
+        if self.waiting:
+            if self.wait_matched_at is None and subscriber_count() >= self.wait_subscribers:
+                self.wait_matched_at = wall_now
+            ready = self.wait_matched_at is not None and wall_now - self.wait_matched_at >= SETTLE_AFTER_MATCH
+            if not ready and wall_now < self.wait_deadline:
+                return None
+            self.started_without_subscribers = not ready
+            self.waiting = False
+            self.wall_start = wall_now
+            if sim_now is not None:
+                self.sim_start = float(sim_now)
+        return self.sim_start + (wall_now - self.wall_start) * self.rtf
+
+    def slip(self, wall_now: float, sim_now: float) -> None:
+        """The plant could not keep up: simulated time continues from sim_now at wall_now."""
+        self.wall_start = wall_now
+        self.sim_start = float(sim_now)
+        self.slips += 1
+
+
+class ClockPublisher:
+    """/clock from a simulator, every 1 / clock_rate of simulated time (stamp = offset + sim time)."""
+
+    def __init__(self, node, clock_rate: float, dt: float, offset: float = 0.0):
+        from rosgraph_msgs.msg import Clock as ClockMsg
+        from pwc_msgs_py import topics
+        self._msg_type = ClockMsg
+        self.pub = node.create_publisher(ClockMsg, topics.CLOCK, 10)
+        # on the step grid: every steps_per_clock steps of dt, as the plant always did
+        self.period = max(1, round(1.0 / (clock_rate * dt))) * dt
+        self._half_dt = 0.5 * dt
+        self.offset = offset
+        self._next = self.period
+
+    def subscription_count(self) -> int:
+        return self.pub.get_subscription_count()
+
+    def on_time(self, sim_time: float) -> None:
+        """Call after the plant stepped to sim_time: publishes once if a /clock tick is due."""
+        if sim_time + self._half_dt < self._next:
+            return
+        from pwc_msgs_py.messages import stamp_from_seconds
+        while self._next <= sim_time + self._half_dt:
+            self._next += self.period
+        c = self._msg_type()
+        c.clock = stamp_from_seconds(self.offset + sim_time)
+        self.pub.publish(c)
+
+
+class SeaTruthPublisher:
+    """The plant's sea truth on the contract's topics, for a plant_setup.SimulatedCraft."""
+
+    def __init__(self, node, craft, values: dict):
+        from std_msgs.msg import Bool, Float64
+        from pwc_msgs_py import topics
+        from pwc_msgs_py.qos import publisher_qos
+        self.topics = topics
+        self.craft = craft
+        self.height = float(values['waves.height'])
+        self.period = float(values['waves.period'])
+        self.direction = float(values['waves.direction'])
+        self.pub_vent = node.create_publisher(Bool, topics.JET_VENTILATED, publisher_qos(topics.JET_VENTILATED))
+        self.pub_sea = {name: node.create_publisher(Float64, name, publisher_qos(name)) for name in
+                        (topics.WAVE_DIRECTION, topics.WAVE_PERIOD, topics.WAVE_HEIGHT, topics.WAVE_PHASE)}
+
+    def publish_sea_state(self) -> None:
+        """sea/wave_height (0 until the waves act), sea/wave_period, sea/wave_direction (ENU, wrapped)."""
+        from pwc_msgs_py.frames import wrap_angle
+        from pwc_msgs_py.messages import float64
+        t = self.topics
+        height = self.height if self.craft.waves_active else 0.0
+        self.pub_sea[t.WAVE_HEIGHT].publish(float64(height))
+        self.pub_sea[t.WAVE_PERIOD].publish(float64(self.period))
+        self.pub_sea[t.WAVE_DIRECTION].publish(float64(wrap_angle(self.direction)))
+
+    def publish_state_truth(self) -> None:
+        """pwc/jet_ventilated, and sea/wave_phase while the waves act (with each craft state)."""
+        from pwc_msgs_py.messages import boolean, float64
+        self.pub_vent.publish(boolean(self.craft.jet_ventilated))
+        phase = self.craft.wave_phase
+        if phase is not None:
+            self.pub_sea[self.topics.WAVE_PHASE].publish(float64(phase))
