@@ -20,5 +20,6 @@ lead_boat:
     fix_dropout_burst: 0.0
     fix_outages: []
     seed: 0
-    publish_velocity: false
+    publish_velocity: true
+    fix_velocity_noise: 0.1
     rate: 50.0

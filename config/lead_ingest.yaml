@@ -15,7 +15,7 @@ lead_ingest:
       accel_noise: 0.3  # [m/s^2]
       position_noise: 1.5  # [m]
       min_position_noise: 0.1  # [m]
-      velocity_noise: 0.5  # [m/s]
+      velocity_noise: 0.15  # [m/s]
       initial_velocity_sigma: 5.0  # [m/s]
       gate_probability: 0.9999
       gate_reinit_count: 4

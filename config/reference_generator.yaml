@@ -24,6 +24,9 @@ reference_generator:
       coast_time_constant: 3.5  # [s]
       stop_margin: 5.0  # [m]
       lead_decel_assumed: 0.7  # [m/s^2]
+      uncertain_lead_sigma: 0.35  # [m/s]
+      uncertain_lead_extra: 10.0  # [m]
+      stop_speed_sigmas: 2.0
       leash_min_hysteresis: 1.0  # [m]
       smoothing_time_constant: 1.5  # [s]
     guidance:
@@ -47,7 +50,7 @@ reference_generator:
       head_sea_speed: 3.0  # [m/s]
       hit_window: 0.2
       pre_hit_window: 0.05
-      hit_throttle_ratio: 0.2
+      hit_throttle_ratio: 0.15
       sector_hysteresis_deg: 5.0  # [deg]
       following_phase_target: 0.15
       phase_gain: 0.3  # [1/s]

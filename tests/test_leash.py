@@ -68,3 +68,19 @@ def test_beyond_leash_max_catches_up_at_speed_max_smoothly():
 def test_invalid_leash_parameters_refused():
     with pytest.raises(ValueError):
         Leash(LeashParams(leash_min=40.0))
+
+
+def test_a_lead_known_from_positions_only_is_followed_further_back():
+    """A lead speed estimate with sigma above uncertain_lead_sigma (no Doppler velocity: its
+    braking is seen seconds late) moves the setpoint back by uncertain_lead_extra, and the
+    stopping limit plans for a lead stop_speed_sigmas sigmas slower."""
+    p = LeashParams()
+    known, vague = Leash(p), Leash(p)
+    for k in range(200):
+        t = 0.05 * k
+        a = known.step(t, 30.0, 5.0, 30.0, lead_speed_sigma=0.1)
+        b = vague.step(t, 30.0, 5.0, 30.0, lead_speed_sigma=0.5)
+    assert known.setpoint == p.leash_distance and vague.setpoint == p.leash_distance + p.uncertain_lead_extra
+    assert a.speed_ref == pytest.approx(5.0, abs=0.05)      # at the setpoint behind a known lead: its speed
+    assert b.speed_ref < 4.0                                # 10 m short of the new setpoint: falls back
+    assert known.stopping_limit(30.0, 5.0, 0.5) < known.stopping_limit(30.0, 5.0, 0.0)

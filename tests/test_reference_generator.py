@@ -7,7 +7,8 @@ from pwc_autopilot_ros.lead_filter import LeadEstimate
 from pwc_autopilot_ros.reference_generator import Failsafe, ReferenceGenerator, ReferenceGeneratorParams
 from pwc_msgs_py.topics import SeaMode
 
-COV = tuple(tuple(1.0 if i == j else 0.0 for j in range(4)) for i in range(4))
+# a lead known well: position sigma 1 m, velocity sigma 0.1 m/s (GNSS with Doppler velocity)
+COV = tuple(tuple((1.0 if i < 2 else 0.01) if i == j else 0.0 for j in range(4)) for i in range(4))
 
 
 def lead(t, x, y=0.0, vx=5.0, vy=0.0, age=0.0):

@@ -88,11 +88,28 @@ class Breadcrumbs:
             self._s = self._s[-self.params.max_points:]
         return True
 
-    def lead_arc_length(self, x: float, y: float) -> float:
-        """Arc length of the lead at (x, y): the last breadcrumb's plus the distance beyond it."""
-        if len(self._s) == 0:
+    def lead_arc_length(self, x: float, y: float, tangent_base: float = 5.0) -> float:
+        """Arc length of the lead at (x, y): the last breadcrumb's plus the lead's distance beyond
+        it ALONG the end of the track (signed), the end's direction taken over the last
+        ``tangent_base`` metres of track.
+
+        Not the straight-line distance: that is never negative, so with a slow or stopped
+        lead, whose noisy estimate sits around the last breadcrumb, it read the gap metres
+        long just when the craft had to stop behind the lead.
+        """
+        n = len(self._s)
+        if n == 0:
             return 0.0
-        return float(self._s[-1] + math.hypot(x - self._pts[-1, 0], y - self._pts[-1, 1]))
+        last = self._pts[-1]
+        if n == 1:
+            return float(self._s[-1] + math.hypot(x - last[0], y - last[1]))
+        k = int(np.searchsorted(self._s, self._s[-1] - tangent_base, side='right')) - 1
+        k = min(max(k, 0), n - 2)
+        dx, dy = last[0] - self._pts[k, 0], last[1] - self._pts[k, 1]
+        norm = math.hypot(dx, dy)
+        if norm < 1e-9:
+            return float(self._s[-1] + math.hypot(x - last[0], y - last[1]))
+        return float(self._s[-1] + ((x - last[0]) * dx + (y - last[1]) * dy) / norm)
 
     def project(self, x: float, y: float, use_window: bool = True) -> Optional[TrackProjection]:
         """Project (x, y) on the track; None if the track has fewer than two points."""

@@ -55,7 +55,7 @@ class LeadFilterParams:
     accel_noise: float = 0.3             # accel_noise: process noise, white acceleration 1-sigma [m/s^2], [0.01, 10]
     position_noise: float = 1.5          # position_noise: fix noise when no covariance comes with it [m], [0.05, 50]
     min_position_noise: float = 0.1      # min_position_noise: floor on the fix noise [m], [0.01, 10]
-    velocity_noise: float = 0.5          # velocity_noise: noise of a velocity measurement [m/s], [0.01, 10]
+    velocity_noise: float = 0.15         # velocity_noise: noise of a velocity measurement [m/s], [0.01, 10]
     initial_velocity_sigma: float = 5.0  # initial_velocity_sigma: velocity 1-sigma at initialisation [m/s], [0.1, 50]
     gate_probability: float = 0.9999     # gate_probability: chi-square gate probability (2 dof) [-], [0.9, 0.9999999]
     gate_reinit_count: int = 4           # gate_reinit_count: consecutive consistent gate rejections -> re-init [-], [2, 100]

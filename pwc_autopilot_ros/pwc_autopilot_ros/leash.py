@@ -60,6 +60,11 @@ class LeashParams:
     coast_time_constant: float = 3.5    # coast_time_constant: stopping distance / speed by drag only [s], [0.1, 20]
     stop_margin: float = 5.0            # stop_margin: extra distance kept in front of leash_min [m], [0, 50]
     lead_decel_assumed: float = 0.7     # lead_decel_assumed: lead braking assumed for the stopping limit [m/s^2]
+    uncertain_lead_sigma: float = 0.35  # uncertain_lead_sigma: lead speed sigma above which the lead counts as
+    #                                      known from positions only [m/s], [0.05, 5]
+    uncertain_lead_extra: float = 10.0  # uncertain_lead_extra: gap added to leash_distance for such a lead [m], [0, 30]
+    stop_speed_sigmas: float = 2.0      # stop_speed_sigmas: the stopping limit plans for a lead this many standard
+    #                                      deviations of its speed estimate slower than estimated [-], [0, 5]
     leash_min_hysteresis: float = 1.0   # leash_min_hysteresis: resume only above leash_min + this [m], [0, 20]
     smoothing_time_constant: float = 1.5   # speed_smoothing_time_constant: first-order low-pass of the follow /
     #                                        catch-up speed (not of the stopping limit or leash_min) [s], [0, 20]
@@ -87,17 +92,28 @@ class Leash:
         self._last_t: Optional[float] = None
         self._too_close = False
         self._smoothed: Optional[float] = None
+        self.setpoint = self.params.leash_distance
 
-    def stopping_limit(self, gap: float, lead_speed: float) -> float:
-        """Highest craft speed that can still stop (by drag) before leash_min + stop_margin [m/s]."""
+    def stopping_limit(self, gap: float, lead_speed: float, lead_speed_sigma: float = 0.0) -> float:
+        """Highest craft speed that can still stop (by drag) before leash_min + stop_margin [m/s].
+
+        The lead is taken ``stop_speed_sigmas`` standard deviations slower than estimated:
+        a lead known only from metre-noisy positions (no Doppler velocity) has a speed
+        estimate some tenths of a m/s uncertain and seconds late when it brakes, so the
+        craft then keeps further back on its own (about 34 m instead of 30 m behind a
+        5 m/s lead with 1.5 m / 2 Hz position-only GNSS); with GNSS velocity
+        (sigma ~0.1 m/s) the margin is small.
+        """
         p = self.params
-        lead_stop = max(lead_speed, 0.0) ** 2 / (2.0 * p.lead_decel_assumed)
+        v_lead = max(lead_speed - p.stop_speed_sigmas * max(lead_speed_sigma, 0.0), 0.0)
+        lead_stop = v_lead ** 2 / (2.0 * p.lead_decel_assumed)
         room = gap - p.leash_min - p.stop_margin + lead_stop
         return max(room, 0.0) / p.coast_time_constant
 
     def step(self, t: float, gap: float, lead_speed_along: float,
-             distance_to_lead: Optional[float] = None) -> LeashOutput:
-        """gap [m] along the track, lead speed along the track [m/s], straight-line distance [m]."""
+             distance_to_lead: Optional[float] = None, lead_speed_sigma: float = 0.0) -> LeashOutput:
+        """gap [m] along the track, lead speed along the track [m/s], straight-line distance [m],
+        standard deviation of the lead speed estimate [m/s]."""
         p = self.params
         dt = 0.0 if self._last_t is None else max(t - self._last_t, 0.0)
         self._last_t = t
@@ -111,7 +127,12 @@ class Leash:
             self._smoothed = None
             return LeashOutput(0.0, 0.0, gap, LeashState.TOO_CLOSE)
         v_lead = max(lead_speed_along, 0.0)
-        corr = min(max(p.k_gap * (gap - p.leash_distance), -p.gap_correction_max), p.gap_correction_max)
+        setpoint = p.leash_distance
+        if lead_speed_sigma > p.uncertain_lead_sigma:
+            # no usable lead velocity (position-only fixes): its braking is seen seconds late
+            setpoint = min(setpoint + p.uncertain_lead_extra, p.leash_max - 5.0)
+        self.setpoint = setpoint
+        corr = min(max(p.k_gap * (gap - setpoint), -p.gap_correction_max), p.gap_correction_max)
         raw = v_lead + corr
         state = LeashState.FOLLOW
         if gap > p.leash_max:
@@ -123,7 +144,7 @@ class Leash:
         else:
             self._smoothed += (raw - self._smoothed) * dt / (tau + dt)
         raw = self._smoothed
-        stop = self.stopping_limit(gap, v_lead)
+        stop = self.stopping_limit(gap, v_lead, lead_speed_sigma)
         if stop < raw:
             raw = stop
             state = LeashState.STOPPING_LIMIT

@@ -162,6 +162,9 @@ _LEASH_ROWS: Dict[str, _Row] = {
     'speed_rate_down': (None, 'max fall rate of the speed reference', 'm/s^2', 0.05, 20.0),
     'coast_time_constant': (None, 'stopping distance per unit speed by drag only', 's', 0.1, 20.0),
     'stop_margin': (None, 'extra distance kept in front of leash_min by the stopping limit', 'm', 0.0, 50.0),
+    'uncertain_lead_sigma': (None, 'lead speed sigma above which the lead counts as known from positions only', 'm/s', 0.05, 5.0),
+    'uncertain_lead_extra': (None, 'gap added to leash_distance for a lead known from positions only', 'm', 0.0, 30.0),
+    'stop_speed_sigmas': (None, 'the stopping limit takes the lead this many sigmas of its speed estimate slower', '', 0.0, 5.0),
     'lead_decel_assumed': (None, 'lead braking assumed by the stopping limit', 'm/s^2', 0.1, 10.0),
     'leash_min_hysteresis': (None, 'after leash_min: resume only above leash_min + this', 'm', 0.0, 20.0),
     'smoothing_time_constant': (None, 'first-order low-pass of the follow / catch-up speed (not of the stopping '

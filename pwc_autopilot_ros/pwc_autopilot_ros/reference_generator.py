@@ -132,6 +132,16 @@ class ReferenceGenerator:
             self._phase, self._phase_t = phase % 1.0, t
 
     # -- helpers ---------------------------------------------------------------------
+    def _lead_speed_sigma(self) -> float:
+        """Standard deviation of the lead's speed estimate [m/s] (from its velocity covariance;
+        0 when the estimate carries none)."""
+        c = self.lead.covariance
+        try:
+            var = 0.5 * (float(c[2][2]) + float(c[3][3]))
+        except (IndexError, TypeError, ValueError):
+            return 0.0
+        return math.sqrt(var) if math.isfinite(var) and 0.0 < var < 1e4 else 0.0
+
     def _fresh(self, t_value, now) -> bool:
         return t_value is not None and now - t_value <= self.params.sea_timeout
 
@@ -225,7 +235,7 @@ class ReferenceGenerator:
         else:
             gap = distance
             v_along = self.lead.speed
-        lo = self.leash.step(now, gap, v_along, distance)
+        lo = self.leash.step(now, gap, v_along, distance, self._lead_speed_sigma())
 
         heading, speed, limit, mode = g.heading_ref, lo.speed_ref, None, SeaMode.WAKE
         fresh = self._fresh

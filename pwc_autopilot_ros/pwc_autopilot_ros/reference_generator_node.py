@@ -45,7 +45,6 @@ from .reference_generator import Failsafe, ReferenceGenerator
 
 PARAMS = REFERENCE_GENERATOR_PARAMS
 
-_NO_COVARIANCE = tuple(tuple(0.0 for _ in range(4)) for _ in range(4))
 NO_THROTTLE_LIMIT = 1.0
 MODE_REPUBLISH_PERIOD = 1.0     # s of node clock
 
@@ -114,8 +113,12 @@ class ReferenceGeneratorNode(Node):
             return
         cy, sy = math.cos(s.yaw), math.sin(s.yaw)
         vx, vy = s.u * cy - s.v * sy, s.u * sy + s.v * cy
+        # leash/lead's twist covariance: index 0 is the variance of the speed over ground
+        var = msg.twist.covariance[0]
+        var = var if math.isfinite(var) and var > 0.0 else 0.0
+        cov = ((0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, var, 0.0), (0.0, 0.0, 0.0, var))
         est = LeadEstimate(t=s.t, x=s.x, y=s.y, vx=vx, vy=vy, speed=math.hypot(vx, vy), course=s.yaw,
-                           covariance=_NO_COVARIANCE, age=0.0, lost=False, course_frozen=False)
+                           covariance=cov, age=0.0, lost=False, course_frozen=False)
         now = now_seconds(self)
         self.rg.update_lead(est, now)
         self.lead_rx = now

@@ -17,7 +17,11 @@ rough water never runs the craft into the lead; leash_min stays a hard rule):
   ``sea/wave_phase`` r, r = 0 at a hit) a throttle limit of ``hit_throttle_ratio``
   times the steady-state throttle of the speed reference is output (published
   on pwc/ref/throttle_limit). A speed reference alone cannot do this through a
-  PI with a 1.7 s surge time constant; a throttle cap can.
+  PI with a 1.7 s surge time constant; a throttle cap can. hit_throttle_ratio
+  0.15 (was 0.2): the throttle between waves runs below the steady-state map
+  (the integrator carries the plant mismatch), so 0.2 gave a measured hit /
+  between ratio of 0.288 against the 0.30 limit; 0.15 gives 0.195, and more
+  way made good (1.32 m/s vs 1.26).
 - FOLLOWING / QUARTERING (4.2.4, 4.2.6): steer the line and ride on the back
   of a crest: speed U = c / cos(gamma) with the phase speed c = g T / (2 pi)
   (eq. 91 / 93 corrected: omega_0 = 2 pi / T), plus a phase correction towards
@@ -91,7 +95,7 @@ class SeaStrategyParams:
     head_sea_speed: float = 3.0             # head_sea_speed: slow speed into head / bow seas [m/s], [0.5, 10]
     hit_window: float = 0.2                 # hit_window: fraction of the encounter period after a hit [-], [0, 0.5]
     pre_hit_window: float = 0.05            # pre_hit_window: fraction before a hit also limited [-], [0, 0.3]
-    hit_throttle_ratio: float = 0.2         # hit_throttle_ratio: throttle cap in the hit window / steady throttle
+    hit_throttle_ratio: float = 0.15        # hit_throttle_ratio: throttle cap in the hit window / steady throttle
     sector_hysteresis_deg: float = 5.0      # sector_hysteresis_deg: hysteresis on sector boundaries [deg], [0, 15]
     following_phase_target: float = 0.15    # following_phase_target: phase r held behind a crest [-], [0, 1)
     phase_gain: float = 0.3                 # phase_gain: phase-hold gain [1/s], [0, 5]

@@ -21,7 +21,12 @@ Additions and differences from the thesis (docs/deviations.md):
 - Throttle boost while turning (thesis 6.3.5: more thrust, more yaw moment):
   ``turn_boost_max`` added in proportion to |heading error| between
   ``turn_boost_start_deg`` and ``turn_boost_full_deg``; never when the speed
-  reference is 0 (leash_min is a hard rule).
+  reference is 0 (leash_min is a hard rule). The boost is also a floor under the
+  throttle (the craft steers only by jet thrust: a craft faster than its speed
+  reference, PI output negative, would otherwise get zero throttle and could not
+  turn; in the 6 s beam sea it coasted 15 s with the rudder hard over), and the
+  landing cap never goes below it (repeated wave-hit lifts at zero throttle kept
+  re-arming a landing cap of 0: the craft lay dead in the water, beam-on).
 - Throttle limit input (``pwc/ref/throttle_limit``, absolute cap in [0, 1], from
   the head-sea strategy); ignored when older than ``throttle_limit_timeout``.
 - A speed reference <= 0 gives throttle 0 (no reverse on this craft).
@@ -161,7 +166,8 @@ class SurgeController:
 
         g = self.gains(max(surge_speed, 0.0))
         ff = steady_state_throttle(speed_ref) if p.feedforward else 0.0
-        base = ff + g.kp * e + self.turn_boost(heading_err)
+        boost = self.turn_boost(heading_err)
+        base = ff + g.kp * e + boost
         upper = p.throttle_max
         reason = ThrottleReason.OK
         if self._landing_cap is not None:
@@ -170,8 +176,8 @@ class SurgeController:
             unconstrained = base + g.ki * self.integral
             if unconstrained <= self._landing_cap or self._landing_cap >= p.throttle_max:
                 self._landing_cap = None
-            else:
-                upper = min(upper, self._landing_cap)
+            elif max(self._landing_cap, boost) < upper:
+                upper = max(self._landing_cap, boost)    # the cap never takes the thrust needed to steer
                 reason = ThrottleReason.LANDING_CAP
         limit_active = (throttle_limit is not None and throttle_limit_time is not None
                         and math.isfinite(throttle_limit) and now - throttle_limit_time <= p.throttle_limit_timeout)
@@ -187,7 +193,7 @@ class SurgeController:
                 self.integral += 0.5 * (e + e_prev) * dt
                 i_max = p.integral_limit / g.ki
                 self.integral = min(max(self.integral, -i_max), i_max)
-        u = base + g.ki * self.integral
+        u = max(base + g.ki * self.integral, boost)   # the turn boost is also a floor: a jet steers by thrust
         throttle = min(max(u, 0.0), upper)
         self.last_throttle = throttle
         return SurgeOutput(throttle, e, reason, g)

@@ -106,6 +106,7 @@ class MissionConfig:
     odom_rate: float = 50.0                               # pwc/odom, pwc/jet_ventilated, sea/wave_phase [Hz]
     sea_publish_period: float = 1.0                       # sea/wave_height, period, direction [s]
     fix_sigma: Optional[float] = None                     # NavSatFix covariance sigma (default: gnss noise)
+    lead_velocity: bool = True                            # lead/velocity (GNSS Doppler) with each fix, as lead_boat
     record_rate: float = 20.0                             # time-series sample rate [Hz] (<= control rate)
 
 
@@ -236,9 +237,12 @@ def run_mission(cfg: MissionConfig) -> MissionResult:
         if k % n_lead == 0:
             if k > 0:
                 lead_state = lead.step(n_lead * dt)
-            for fix in gnss.update(now, lead_state.x, lead_state.y):
+            vel = lead_state.velocity if cfg.lead_velocity else (None, None)
+            for fix in gnss.update(now, lead_state.x, lead_state.y, *vel):
                 lat, lon, _ = ltp.to_geodetic(fix.x, fix.y)
                 ingest.on_fix(now, fix.stamp, lat, lon, 0.0, 0, fix_cov)
+                if fix.vx is not None:
+                    ingest.on_velocity(now, fix.stamp, fix.vx, fix.vy)
         # plant node outputs
         if k % n_odom == 0:
             odom = craft.state_enu()

@@ -42,10 +42,13 @@ class CraftParameters:
     gm_longitudinal: float = 3.47        # GM_L [m], eq. 44/66
     # --- damping, Table 3 / eq. 52-54 -------------------------------------------------
     rho_damping: float = 1.0025          # rho [kg/L numerically], Table 3
-    c_surge: float = -951.4             # c_u [-], eq. 53 (Table 3: -440; re-fitted to Table 5)
+    c_surge: float = -270.7             # c_u [-], eq. 53 (Table 3: -440; re-fitted to Table 5)
+    surge_damping_linear: float = 80.0   # X_u [N s/m], linear surge damping (deviation: eq. 53 alone ~ u^2 at low
+    #                                      speed gives no finite stopping distance, the craft creeps on for ever;
+    #                                      Fossen's low-speed models carry a linear term; 80 N s/m stops it in ~5 s)
     c_yaw: float = 0.0                 # c_psi [-], eq. 54 read as D_psi = c_psi rho/2 |r| (Table 3: -704; re-fitted)
-    yaw_damping_per_speed: float = 86.0  # N_rU [N m s/rad per m/s], linear yaw damping N_rU*U_r*r, U_r = |(u_r, v_r)| (deviation, fitted)
-    yaw_damping_linear: float = 10.0    # N_r0 [N m s/rad], linear yaw damping floor at rest (deviation; fit drives it to 0)
+    yaw_damping_per_speed: float = 82.29 # N_rU [N m s/rad per m/s], linear yaw damping N_rU*U_r*r, U_r = |(u_r, v_r)| (deviation, fitted)
+    yaw_damping_linear: float = 25.21   # N_r0 [N m s/rad], linear yaw damping floor at rest (deviation; fit drives it to 0)
     c_sway: float = -400.0               # c_sway [-], quadratic, Table 3
     c_heave: float = -400.0              # c_heave [-], quadratic, Table 3
     c_roll: float = -400.0               # c_roll [-], quadratic, Table 3
@@ -56,8 +59,8 @@ class CraftParameters:
     pitch_damping_linear: float = 300.0   # [N m s/rad], linear pitch damping (deviation, zeta ~ 0.1)
     # --- jet, eq. 55-56 and section 2.6 ----------------------------------------------
     ambient_pressure: float = 101325.0   # p_2 [Pa], eq. 56
-    jet_velocity_knots: tuple = ((0.11, 7.3), (0.22, 10.2), (0.32, 13.5))  # (throttle [-], v_2 [m/s]), eq. 56 map (re-fitted)
-    jet_thrust_gain: float = 7.3176       # k_T = 150 rho A_o [kg/m], T = k_T v_2 (v_2 - u_r), eq. 55 (re-fitted)
+    jet_velocity_knots: tuple = ((0.11, 6.804), (0.22, 9.230), (0.32, 12.086))  # (throttle [-], v_2 [m/s]), eq. 56 map (re-fitted)
+    jet_thrust_gain: float = 9.3441       # k_T = 150 rho A_o [kg/m], T = k_T v_2 (v_2 - u_r), eq. 55 (re-fitted)
     yaw_lever: float = 3.35 / 2.0        # l_psi [m], section 2.6, L/2
     roll_lever: float = 0.0              # l_phi [m], section 2.6 (kept zero)
     pitch_lever: float = 0.0             # l_theta [m], section 2.6 (kept zero)

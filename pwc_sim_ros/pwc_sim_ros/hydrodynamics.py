@@ -75,7 +75,7 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     u, v, w, p, q, r = nu_r.T
     c = craft
     out = np.empty_like(nu_r)
-    out[:, 0] = c.surge_drag_coefficient * u * np.abs(u) / (1.0 + np.abs(u))
+    out[:, 0] = c.surge_drag_coefficient * u * np.abs(u) / (1.0 + np.abs(u)) + c.surge_damping_linear * u
     out[:, 1] = (c.sway_damping_linear + c.quadratic_damping(c.c_sway) * np.abs(v)) * v
     out[:, 2] = (c.heave_damping_linear + c.quadratic_damping(c.c_heave) * np.abs(w)) * w
     out[:, 3] = (c.roll_damping_linear + c.quadratic_damping(c.c_roll) * np.abs(p)) * p

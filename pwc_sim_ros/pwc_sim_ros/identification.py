@@ -143,7 +143,7 @@ def zigzag_nomoto(t, steer, psi, r, psi_reference: Optional[float] = None,
 # ============================================================ experiments on the plant
 def throttle_for_speed(speed: float, craft: CraftParameters) -> float:
     """Throttle fraction whose straight-line steady surge speed is ``speed`` (eq. 53 = eq. 55)."""
-    drag = craft.surge_drag_coefficient * speed * speed / (1.0 + speed)
+    drag = craft.surge_drag_coefficient * speed * speed / (1.0 + speed) + craft.surge_damping_linear * speed
     k = craft.jet_thrust_gain
     v2 = 0.5 * (speed + math.sqrt(speed * speed + 4.0 * drag / k))
     lo, hi = 0.0, 1.0                      # invert the monotonic throttle map by bisection

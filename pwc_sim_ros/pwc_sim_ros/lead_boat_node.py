@@ -9,7 +9,6 @@ follows the plant's /clock.
 """
 from __future__ import annotations
 
-import math
 
 from rclpy.node import Node
 from geometry_msgs.msg import TwistStamped
@@ -55,7 +54,9 @@ PARAMS = datum_specs() + (
     ParamSpec('fix_outages', [], 'outage windows [t0_start, t0_end, t1_start, ...] in node-clock seconds', 's',
               kind='float_array', min=0.0, max=1e7, check=_even, dynamic=False),
     ParamSpec('seed', 0, 'GNSS noise seed', min=0, max=2 ** 31 - 1, dynamic=False),
-    ParamSpec('publish_velocity', False, 'also publish lead/velocity (a lead with a velocity sensor)',
+    ParamSpec('publish_velocity', True, 'publish lead/velocity with each fix: the velocity over ground a GNSS '
+              'receiver measures from the Doppler shift (NMEA RMC/VTG SOG/COG)', dynamic=False),
+    ParamSpec('fix_velocity_noise', 0.1, 'GNSS Doppler velocity noise, 1-sigma per axis', 'm/s', min=0.0, max=5.0,
               dynamic=False),
     ParamSpec('rate', 50.0, 'model step and lead/odom rate', 'Hz', min=1.0, max=200.0, dynamic=False),
 )
@@ -75,7 +76,8 @@ class LeadBoatNode(Node):
         out = p['fix_outages']
         self.gnss = GnssModel(rate_hz=p['fix_rate'], noise_sigma=p['fix_noise'], latency=p['fix_latency'],
                               dropout=p['fix_dropout'], seed=p['seed'], dropout_burst_s=p['fix_dropout_burst'],
-                              outages=[(out[i], out[i + 1]) for i in range(0, len(out), 2)])
+                              outages=[(out[i], out[i + 1]) for i in range(0, len(out), 2)],
+                              velocity_noise_sigma=p['fix_velocity_noise'])
         self.pub_fix = self.create_publisher(NavSatFix, topics.LEAD_FIX, publisher_qos(topics.LEAD_FIX))
         self.pub_odom = self.create_publisher(Odometry, topics.LEAD_ODOM, publisher_qos(topics.LEAD_ODOM))
         self.pub_vel = (self.create_publisher(TwistStamped, topics.LEAD_VELOCITY,
@@ -103,13 +105,14 @@ class LeadBoatNode(Node):
         st = self.model.step(dt) if dt < 1.0 else self.model.step(1.0)
         truth = CraftState(t, st.x, st.y, 0.0, 0.0, 0.0, st.yaw, st.speed, 0.0, 0.0, 0.0, 0.0, st.yaw_rate)
         self.pub_odom.publish(odometry(truth))
-        for fix in self.gnss.update(t, st.x, st.y):
+        vel = st.velocity if self.pub_vel is not None else (None, None)
+        for fix in self.gnss.update(t, st.x, st.y, *vel):
             lat, lon, _ = self.ltp.to_geodetic(fix.x, fix.y)
             self.pub_fix.publish(navsatfix(fix.stamp, lat, lon, 0.0, sigma=max(self.params['fix_noise'], 0.01)))
+            if fix.vx is not None:
+                # stamped at the measurement, delivered with the fix, as a receiver does
+                self.pub_vel.publish(twist_stamped(fix.stamp, fix.vx, fix.vy))
             self.fixes += 1
-        if self.pub_vel is not None:
-            vx, vy = st.speed * math.cos(st.yaw), st.speed * math.sin(st.yaw)
-            self.pub_vel.publish(twist_stamped(t, vx, vy))
         d = self.diag
         d.set('speed', st.speed)
         d.set('waypoint_index', self.model.index)

@@ -63,6 +63,7 @@ class _Constants:
         self.pitch_uw = au - aw                # C_A row 5
         self.yaw_pq = iyy - ixx                # C_RB row 6 (C_A row 6 zeroed)
         self.d_u = c.surge_drag_coefficient
+        self.du1 = c.surge_damping_linear
         self.dv1, self.dv2 = c.sway_damping_linear, c.quadratic_damping(c.c_sway)
         self.dw1, self.dw2 = c.heave_damping_linear, c.quadratic_damping(c.c_heave)
         self.dp1, self.dp2 = c.roll_damping_linear, c.quadratic_damping(c.c_roll)
@@ -98,7 +99,7 @@ def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
     # tau_jet (sec. 2.6) + tau_ext - C(nu_r) nu_r - D(nu_r) nu_r - g(eta)
     kzd = k.kz * d                                            # heave restoring, eq. 37 force rows
     f_u = (thrust * cos_s + tau[0] - (k.M3 * q * wr - k.M2 * r * vr) + kzd * st
-           - k.d_u * ur * abs(ur) / (1.0 + abs(ur)))
+           - k.d_u * ur * abs(ur) / (1.0 + abs(ur)) - k.du1 * ur)
     f_v = (-ts + tau[1] - (k.M1 * r * ur - k.M3 * p * wr) - kzd * ct * sf
            - (k.dv1 + k.dv2 * abs(vr)) * vr)
     f_w = (tau[2] - (k.M2 * p * vr - k.M1 * q * ur)

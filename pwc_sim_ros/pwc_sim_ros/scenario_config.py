@@ -34,7 +34,7 @@ where the key ends in `_deg`, otherwise SI)::
         dropout_burst: 0.0           # s of outage that a lost fix starts
         outages: [[t0, t1], ...]     # s of simulated time: the lead is silent
         seed: 0
-        publish_velocity: false
+        publish_velocity: true
     craft:
       initial_pose: [0.0, 0.0, 0.0]
       initial_speed: 0.0
