@@ -58,6 +58,7 @@ reference_generator:
       beam_ride_speed_fraction: 0.9
       beam_meet_aoa_deg: 145.0  # [deg]
       bow_meet_aoa_deg: 160.0  # [deg]
+      quartering_max_aoa_deg: 63.0  # [deg]
       turn_rate_efficiency: 0.7
       turn_settle_time: 0.3  # [s]
       turn_margin: 1.0  # [s]

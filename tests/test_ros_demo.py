@@ -79,7 +79,7 @@ def test_short_mission_writes_metrics_report_and_mcap(tmp_path):
     assert (out / 'metrics.json').is_file() and (out / 'report.png').stat().st_size > 20000 and mcap.is_file()
 
     counts = mcap_topic_counts(mcap)
-    assert set(counts) == set(CONTRACT_TOPICS)            # a channel for every contract topic
+    assert set(CONTRACT_TOPICS) <= set(counts)             # a channel for every contract topic
     expected = set().union(*(PUBLISHES[n] for n in nodes)) | {'pwc/estop'}
     empty = sorted(t for t in expected if counts[t] == 0)
     assert not empty, f'published but not recorded: {empty}'

@@ -204,6 +204,7 @@ _STRATEGY_ROWS: Dict[str, _Row] = {
     'beam_ride_speed_fraction': (None, 'beam ride-between needs a phase speed below this * speed_max', '',
                                  0.1, 1.0),
     'beam_meet_aoa_deg': (None, '|angle of attack| of the bow-on zig-zag legs in beam seas', 'deg', 120.0, 180.0),
+    'quartering_max_aoa_deg': (None, "heading at most this far off the waves' travel in following/quartering seas", 'deg', 15.0, 75.0),
     'bow_meet_aoa_deg': (None, '|angle of attack| held in bow seas', 'deg', 150.0, 180.0),
     'turn_rate_efficiency': (None, 'achieved / Nomoto maximum yaw rate, for turn-time estimates', '', 0.1, 1.0),
     'turn_settle_time': (None, 'added to each estimated turn time', 's', 0.0, 5.0),

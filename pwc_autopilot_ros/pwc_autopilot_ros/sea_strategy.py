@@ -103,6 +103,8 @@ class SeaStrategyParams:
     beam_ride_speed_fraction: float = 0.9   # beam_ride_speed_fraction: ride-between needs c < this * speed_max [-]
     beam_meet_aoa_deg: float = 145.0        # beam_meet_aoa_deg: |gamma| of the bow-on zig-zag legs [deg], [120, 180]
     bow_meet_aoa_deg: float = 160.0         # bow_meet_aoa_deg: |gamma| held in bow seas [deg], [150, 180]
+    quartering_max_aoa_deg: float = 63.0    # quartering_max_aoa_deg: heading kept at most this far off the waves'
+    #                                          travel in following/quartering seas (beam sector from 75) [deg], [15, 75]
     turn_rate_efficiency: float = 0.7       # turn_rate_efficiency: achieved / Nomoto max yaw rate [-], [0.1, 1]
     turn_settle_time: float = 0.3           # turn_settle_time: added to each estimated turn [s], [0, 5]
     turn_margin: float = 1.0                # turn_margin: turn this much earlier than estimated [s], [0, 10]
@@ -220,7 +222,13 @@ class SeaStrategy:
             self._meeting = False
 
         if sector in (EncounterSector.FOLLOWING, EncounterSector.QUARTERING):
-            cg = max(math.cos(gamma), 1e-3)
+            # Steer the line, but never closer to the beam than quartering_max_aoa_deg: a line at
+            # the 75 deg sector edge (kept by the sector hysteresis) put the craft's heading in
+            # the beam sector at every yaw kick of a wave (measured over DDS: 2 beam hits, T 8 s).
+            g_max = math.radians(p.quartering_max_aoa_deg)
+            g_abs = min(abs(gamma), g_max)
+            psi_line = wrap_angle(beta - side * g_abs)
+            cg = max(math.cos(g_abs), 1e-3)
             u_lock = c / cg
             if u_lock <= p.speed_max:
                 corr = 0.0

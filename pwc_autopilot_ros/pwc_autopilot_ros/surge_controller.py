@@ -104,6 +104,8 @@ class SurgeController:
         self.last_throttle = 0.0
         self._vent_hold: Optional[float] = None     # throttle at lift-off while ventilated
         self._landing_cap: Optional[float] = None   # active cap after landing
+        self._vent_demand: float = 0.0              # throttle wanted (no external limit) at lift-off
+        self.last_demand: float = 0.0               # last throttle wanted before an external limit
         self._landing_t: float = 0.0
 
     def gains(self, surge_speed: float) -> PidGains:
@@ -118,6 +120,7 @@ class SurgeController:
         else:
             self._last_t = None
             self.last_throttle = 0.0
+            self.last_demand = 0.0
         return SurgeOutput(0.0, 0.0, reason)
 
     def turn_boost(self, heading_err: Optional[float]) -> float:
@@ -157,10 +160,19 @@ class SurgeController:
         if ventilated:
             if self._vent_hold is None:
                 self._vent_hold = self.last_throttle
+                # what the controller wanted before any external cap (the head-sea hit window
+                # caps the throttle at the very moment a wave lifts the jet: a landing cap taken
+                # from that capped value held the craft dead in the water, wave after wave)
+                self._vent_demand = self.last_demand
             self._landing_cap = None
-            return SurgeOutput(self._vent_hold, e, ThrottleReason.VENTILATED)
+            hold = self._vent_hold
+            if (throttle_limit is not None and throttle_limit_time is not None and math.isfinite(throttle_limit)
+                    and now - throttle_limit_time <= p.throttle_limit_timeout):
+                hold = min(hold, max(throttle_limit, 0.0))   # an external cap (head-sea hit) still holds
+            self.last_throttle = hold
+            return SurgeOutput(hold, e, ThrottleReason.VENTILATED)
         if self._vent_hold is not None:   # just landed
-            self._landing_cap = self._vent_hold * (1.0 + p.landing_overshoot_max)
+            self._landing_cap = max(self._vent_hold, self._vent_demand) * (1.0 + p.landing_overshoot_max)
             self._landing_t = now
             self._vent_hold = None
 
@@ -179,6 +191,7 @@ class SurgeController:
             elif max(self._landing_cap, boost) < upper:
                 upper = max(self._landing_cap, boost)    # the cap never takes the thrust needed to steer
                 reason = ThrottleReason.LANDING_CAP
+        upper_own = upper          # the controller's own bound, before an external throttle limit
         limit_active = (throttle_limit is not None and throttle_limit_time is not None
                         and math.isfinite(throttle_limit) and now - throttle_limit_time <= p.throttle_limit_timeout)
         if limit_active and throttle_limit < upper:
@@ -196,4 +209,5 @@ class SurgeController:
         u = max(base + g.ki * self.integral, boost)   # the turn boost is also a floor: a jet steers by thrust
         throttle = min(max(u, 0.0), upper)
         self.last_throttle = throttle
+        self.last_demand = min(max(u, 0.0), upper_own)
         return SurgeOutput(throttle, e, reason, g)

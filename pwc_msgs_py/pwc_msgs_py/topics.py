@@ -56,6 +56,14 @@ CONTRACT_TOPICS = {
     CLOCK: 'rosgraph_msgs/msg/Clock',
 }
 
+#: The project's additions to the contract's topics (recorded beside them).
+PROJECT_TOPICS = {
+    REF_THROTTLE_LIMIT: 'std_msgs/msg/Float64',
+}
+
+#: Everything a mission recording holds.
+RECORDED_TOPICS = {**CONTRACT_TOPICS, **PROJECT_TOPICS}
+
 #: Topics whose QoS is transient-local, reliable, depth 1 (contract: the sea-state topics and estop).
 LATCHED_TOPICS = frozenset({ESTOP, WAVE_DIRECTION, WAVE_PERIOD, WAVE_HEIGHT, WAVE_PHASE})
 

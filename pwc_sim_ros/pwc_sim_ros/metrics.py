@@ -406,9 +406,13 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
     if len(ser.steer):
         cm['steer_max_abs_deg'] = _f(math.degrees(np.max(np.abs(ser.steer[:, 1]))))
     if len(ser.throttle) and len(ser.wave_phase) > 1:
-        ph = np.interp(ser.throttle[:, 0], ser.wave_phase[:, 0], ser.wave_phase[:, 1], left=np.nan, right=np.nan)
+        # the phase last published before each throttle command (a sawtooth: interpolating
+        # it across a wrap would invent mid-period phases at every hit)
+        k = np.searchsorted(ser.wave_phase[:, 0], ser.throttle[:, 0], side='right') - 1
+        ph = np.where(k >= 0, ser.wave_phase[np.clip(k, 0, None), 1], np.nan)
         ok = np.isfinite(ph)
-        hit = ok & ((ph < 0.1) | (ph > 0.9))
+        # the hit window is the pulse itself: the first tenth of each encounter (thesis 5.4.3)
+        hit = ok & (ph < 0.1)
         between = ok & (ph >= 0.3) & (ph <= 0.7)
         if np.any(hit) and np.any(between):
             tb = ser.throttle[between, 1].mean()

@@ -92,9 +92,11 @@ class SimulatedCraft:
         beta_ned = enu_yaw_to_ned_yaw(self.wave_direction_enu)
         self.waves = None
         if self.wave_model is WaveModel.PULSE:
+            # The sea starts between two crests (phase 0.5): eq. 72 puts a hit at t = 0, i.e. a
+            # wave would strike in the very step the waves (and the published sea state) appear.
             self.waves = PulseWaves(1, values['waves.height'], values['waves.period'], beta_ned,
                                     pulse_force=values['waves.pulse_force'],
-                                    reference_height=values['waves.reference_height'])
+                                    reference_height=values['waves.reference_height'], initial_phase=0.5)
         elif self.wave_model is WaveModel.IRREGULAR:
             s = values['waves.spreading_s']
             self.waves = IrregularWaves(1, values['waves.height'], values['waves.period'], beta_ned,

@@ -131,7 +131,7 @@ class McapRecorder:
         from rclpy.qos import QoSProfile, ReliabilityPolicy, DurabilityPolicy, HistoryPolicy
         self.node = node
         self.path = Path(path)
-        self.topic_types = dict(topic_types or topics.CONTRACT_TOPICS)
+        self.topic_types = dict(topic_types or topics.RECORDED_TOPICS)
         self.keep = set(keep)
         self._lock = threading.Lock()
         self._file = open(self.path, 'wb')
