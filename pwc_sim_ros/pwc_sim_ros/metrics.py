@@ -141,20 +141,31 @@ class Track:
     def lead_arc_length(self, t):
         return np.interp(t, self._lead_t, self._lead_s)
 
-    def project(self, x: float, y: float, t: float) -> Tuple[float, float]:
-        """(arc length of the nearest point on the track travelled by time t, signed offset)."""
+    def project(self, x: float, y: float, t: float, s_hint: Optional[float] = None,
+                back: float = 60.0, ahead: float = 300.0) -> Tuple[float, float]:
+        """(arc length of the nearest point on the track travelled by time t, signed offset).
+
+        With ``s_hint`` (the previous projection) only the track within [s_hint - back,
+        s_hint + ahead] is searched: where the lead's track crosses itself (a closed
+        hexagon, a U-turn) the globally nearest point can lie on another lap.
+        """
         n = int(np.searchsorted(self.times, t, side='right'))   # points known by t
         n = max(n, 2)
-        p0 = self.points[:n - 1]
-        d = self.seg[:n - 1]
-        L = np.maximum(self.seg_len[:n - 1], 1e-9)
+        lo = 0
+        if s_hint is not None:
+            lo = max(int(np.searchsorted(self.s, s_hint - back, side='right')) - 1, 0)
+            hi = int(np.searchsorted(self.s, s_hint + ahead, side='right'))
+            n = max(min(n, hi + 1), lo + 2)
+        p0 = self.points[lo:n - 1]
+        d = self.seg[lo:n - 1]
+        L = np.maximum(self.seg_len[lo:n - 1], 1e-9)
         rel = np.array([x, y]) - p0
         u = np.clip((rel[:, 0] * d[:, 0] + rel[:, 1] * d[:, 1]) / (L * L), 0.0, 1.0)
         cx = p0[:, 0] + u * d[:, 0] - x
         cy = p0[:, 1] + u * d[:, 1] - y
         dist2 = cx * cx + cy * cy
         i = int(np.argmin(dist2))
-        s = self.s[i] + u[i] * L[i]
+        s = self.s[lo + i] + u[i] * L[i]
         cross = (d[i, 0] * rel[i, 1] - d[i, 1] * rel[i, 0]) / L[i]
         return float(s), float(math.copysign(math.sqrt(dist2[i]), cross) if cross != 0 else 0.0)
 
@@ -169,8 +180,9 @@ def gap_and_cross_track(craft: np.ndarray, lead: np.ndarray) -> Tuple[np.ndarray
     gap = np.empty(len(c))
     xte = np.empty(len(c))
     s_lead = track.lead_arc_length(c[:, 0])
+    s = None
     for k, (t, x, y) in enumerate(c[:, :3]):
-        s, e = track.project(x, y, t)
+        s, e = track.project(x, y, t, s_hint=s)
         gap[k] = s_lead[k] - s
         xte[k] = e
     return c[:, 0], gap, xte
