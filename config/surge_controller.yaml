@@ -19,6 +19,8 @@ surge_controller:
     landing_overshoot_max: 0.08
     landing_recovery_time: 8.0  # [s]
     landing_cap_rate: 0.1  # [1/s]
+    vent_hold_max: 3.0  # [s]
+    boost_full_speed: 2.5  # [m/s]
     throttle_limit_timeout: 1.0  # [s]
     cmd_timeout: 0.5  # [s]
     max_dt: 0.2  # [s]

@@ -168,7 +168,7 @@ def test_beam_sea_no_beam_hits_no_capsize_makes_way(period):
     r = rough(period, math.pi / 2, duration=110.0)   # waves travel north, the lead east: beam sea
     t = r.t
     start = np.searchsorted(t, 30.0)
-    # the first pulse starts at the very step the waves (and the sea state) appear: no warning possible
+    # hits counted from the step after the waves appear (the sea starts between two crests, phase 0.5)
     beam_hits = int(r.hits_by_sector['beam'][-1] - r.hits_by_sector['beam'][start + 1])
     sel = t >= 30.0
     vx = np.gradient(r.craft['x'][sel], t[sel])

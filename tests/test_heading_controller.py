@@ -113,3 +113,9 @@ def test_90deg_step_on_nomoto_models_settles_without_large_overshoot(u):
     assert overshoot <= 10.0
     assert outside[-1] <= 3.5
     assert abs(hist[-1][1] - 90.0) < 1.0
+
+
+def test_future_odometry_stamp_is_stale():
+    c = HeadingController()
+    out = c.step(10.0, 1.0, 10.0, 0.0, 0.0, 5.0, 500.0)
+    assert out.steer == 0.0 and out.reason is SteerReason.STALE_ODOM

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from pwc_autopilot_ros.mavlink_commands import (AXIS_INVALID, RC_IGNORE, ChannelConfig, CommandConfig,
+from pwc_autopilot_ros.mavlink_commands import (AXIS_INVALID, RC_IGNORE, ChannelConfig, CommandConfig, CommandMode,
                                                 ardupilot_steering, decode_commands, manual_control_axes,
                                                 pwm_from_manual_axis, rc_override_channels, steer_pwm,
                                                 throttle_pwm)
@@ -99,3 +99,12 @@ def test_invalid_configs_refused():
         ChannelConfig(1, 1500, 1400, 2000)
     with pytest.raises(ValueError):
         CommandConfig(steer=ChannelConfig(3), throttle=ChannelConfig(3))
+
+
+def test_manual_control_refuses_a_trim_off_the_mid_point():
+    """Rover maps MANUAL_CONTROL z = 0 onto the channel's mid-point: with trim elsewhere the
+    'zero throttle' the failsafes send would be throttle."""
+    off = ChannelConfig(3, 1000, 1100, 2000)
+    CommandConfig(throttle=off)                                     # fine for RC override
+    with pytest.raises(ValueError, match='mid-point'):
+        CommandConfig(throttle=off, mode=CommandMode.MANUAL_CONTROL)

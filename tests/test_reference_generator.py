@@ -94,3 +94,13 @@ def test_rough_head_sea_switches_mode_and_limits_throttle_in_hit_window():
     rg.update_sea(3.1, height=0.3)       # calm again: wake following
     out = follow(rg, 3.1, 4.0, lambda t: 5 * t, lambda t: 40 + 5 * t)[-1]
     assert out.mode is SeaMode.WAKE and out.throttle_limit is None
+
+
+def test_no_heading_is_invented_before_the_first_odometry():
+    """Disengaged at start with no odometry yet: no heading to hold (NaN, the node publishes
+    none, the heading controller centres the nozzle), not 0 rad = East."""
+    rg = ReferenceGenerator()
+    out = rg.step(0.0)
+    assert out.speed_ref == 0.0 and math.isnan(out.heading_ref)
+    rg.update_craft(0.1, 0.0, 0.0, 2.0, 0.0)
+    assert rg.step(0.2).heading_ref == pytest.approx(2.0)

@@ -113,3 +113,33 @@ def test_throttle_limit_caps_and_freezes_integrator_and_expires():
 def test_tuned_gains_override():
     c = SurgeController(SurgeControllerParams(gains_mode='tuned', kp_tuned=0.5, ki_tuned=0.2))
     assert c.gains(3.0).kp == 0.5 and c.gains(6.0).ki == 0.2
+
+
+def test_future_stamps_are_stale_not_fresh_for_ever():
+    """An odometry stamp far ahead of the clock (a simulator restarted, /clock back at 0)
+    must not keep the throttle on."""
+    c = SurgeController()
+    out = c.step(10.0, 5.0, 10.0, 4.0, 300.0)        # odometry stamped 290 s in the future
+    assert out.throttle == 0.0 and out.reason is ThrottleReason.STALE_ODOM
+    out = c.step(10.0, 5.0, 300.0, 4.0, 10.0)        # a reference from the future
+    assert out.throttle == 0.0 and out.reason is ThrottleReason.STALE_REFERENCE
+
+
+def test_jet_out_of_the_water_too_long_means_no_throttle():
+    c = SurgeController()
+    for k in range(40):
+        c.step(0.05 * k, 5.0, 0.05 * k, 4.5, 0.05 * k)
+    t0 = 2.0
+    held = c.step(t0, 5.0, t0, 4.5, t0, ventilated=True).throttle
+    assert held > 0.1                                 # a wave lift: throttle held
+    late = c.step(t0 + c.params.vent_hold_max + 0.1, 5.0, t0 + 3.2, 4.5, t0 + 3.2, ventilated=True)
+    assert late.throttle == 0.0                       # capsized, beached or a stuck sensor
+
+
+def test_turn_boost_floor_never_drives_past_a_low_speed_reference():
+    """Behind a stopping lead the leash asks 0.3 m/s; a big heading error must not turn the
+    boost floor into 25 % throttle (about 4.6 m/s)."""
+    c = SurgeController()
+    out = c.step(0.0, 0.3, 0.0, 0.3, 0.0, heading_err=math.radians(90))
+    full = SurgeController().step(0.0, 5.0, 0.0, 5.0, 0.0, heading_err=math.radians(90))
+    assert out.throttle < 0.05 and full.throttle >= c.turn_boost(math.radians(90)) - 1e-9

@@ -29,7 +29,7 @@ import math
 from dataclasses import dataclass
 from typing import Optional
 
-from pwc_msgs_py.frames import heading_error
+from pwc_msgs_py.frames import heading_error, is_fresh
 
 from .pole_placement import PidGains, scheduled_heading_gains
 
@@ -115,9 +115,9 @@ class HeadingController:
             return self._zero(SteerReason.ESTOP)
         if heading_ref is None or yaw is None or ref_time is None or odom_time is None:
             return self._zero(SteerReason.NO_INPUT)
-        if now - odom_time > p.stale_timeout or not all(map(math.isfinite, (yaw, yaw_rate, surge_speed))):
+        if not is_fresh(odom_time, now, p.stale_timeout) or not all(map(math.isfinite, (yaw, yaw_rate, surge_speed))):
             return self._zero(SteerReason.STALE_ODOM)
-        if now - ref_time > p.stale_timeout or not math.isfinite(heading_ref):
+        if not is_fresh(ref_time, now, p.stale_timeout) or not math.isfinite(heading_ref):
             return self._zero(SteerReason.STALE_REFERENCE)
         e = heading_error(heading_ref, yaw)
         g = self.gains(abs(surge_speed))

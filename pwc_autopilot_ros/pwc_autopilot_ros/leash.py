@@ -11,12 +11,14 @@ then, in this order:
   at ``lead_decel_assumed`` and stop in v_L^2 / (2 a_L). The speed is limited so
   that  u * T_coast <= gap - leash_min - stop_margin + v_L^2 / (2 a_L):
   behind a decelerating lead the craft starts slowing early and stops short of
-  leash_min. Defaults measured on the calibrated plant (closed-loop tests): with
-  zero throttle the craft coasts 20.5 m from 5 m/s to 0.2 m/s, 10.5 m from 2 m/s,
-  and then creeps on (quadratic drag: 4 m more in the next 40 s), so
-  d(u) ~ 3.5 s * u + 5 m (coast_time_constant 3.5 s, stop_margin 5 m; the first
-  values, 1.8 s and 3 m, let the craft coast to 11 m behind a lead stopping at
-  0.5 m/s^2). lead_decel_assumed 0.7 m/s^2 (was 1.0): with 1.0 the limit would
+  leash_min. Defaults measured on the calibrated plant (with its low-speed linear
+  surge term): with zero throttle the craft coasts 17.3 m from 5 m/s, 10.8 m from
+  3 m/s, 4 m from 1 m/s, i.e. d(u) ~ 0.5 m + 3.4 s * u, inside the model's
+  3.5 s * u + 5 m (coast_time_constant 3.5 s, stop_margin 5 m). The lead is taken
+  ``stop_speed_sigmas`` standard deviations of its speed estimate slower than
+  estimated, and a lead known from positions only (speed sigma above
+  ``uncertain_lead_sigma``) is followed ``uncertain_lead_extra`` further back:
+  its braking is seen seconds late. lead_decel_assumed 0.7 m/s^2 (was 1.0): with 1.0 the limit would
   hold the craft below 5 m/s at the 30 m setpoint behind a 5 m/s lead. A lead
   braking harder than about 1 m/s^2 from 5 m/s cannot be guaranteed 20 m: the
   craft has no reverse;
@@ -66,7 +68,7 @@ class LeashParams:
     stop_speed_sigmas: float = 2.0      # stop_speed_sigmas: the stopping limit plans for a lead this many standard
     #                                      deviations of its speed estimate slower than estimated [-], [0, 5]
     leash_min_hysteresis: float = 1.0   # leash_min_hysteresis: resume only above leash_min + this [m], [0, 20]
-    smoothing_time_constant: float = 1.5   # speed_smoothing_time_constant: first-order low-pass of the follow /
+    smoothing_time_constant: float = 1.5   # smoothing_time_constant: first-order low-pass of the follow /
     #                                        catch-up speed (not of the stopping limit or leash_min) [s], [0, 20]
 
 

@@ -638,7 +638,8 @@ class MavlinkBridgeNode(Node):
             CommandConfig(ChannelConfig(p['steer_channel'], p['steer_pwm_min'], p['steer_pwm_trim'],
                                         p['steer_pwm_max']),
                           ChannelConfig(p['throttle_channel'], p['throttle_pwm_min'], p['throttle_pwm_trim'],
-                                        p['throttle_pwm_max']))
+                                        p['throttle_pwm_max']),
+                          mode=CommandMode(p['command_mode']))
         except ValueError as e:
             raise ParameterError('steer_channel/throttle_channel/*_pwm_*', str(e)) from None
         if p['signing_key_file']:

@@ -101,6 +101,14 @@ class CommandConfig:
             raise ValueError('steer and throttle channels must differ')
         if not (math.isfinite(self.steer_limit) and self.steer_limit > 0.0):
             raise ValueError('steer_limit must be positive')
+        if self.mode is CommandMode.MANUAL_CONTROL:
+            # Rover maps each MANUAL_CONTROL axis onto radio_min..radio_max, so axis 0 lands on
+            # the mid-point: only with trim there is "z = 0" no throttle and "y = 0" no steer.
+            for ch in (self.steer, self.throttle):
+                if 2 * ch.pwm_trim != ch.pwm_min + ch.pwm_max:
+                    raise ValueError(f'manual_control needs channel {ch.number} trim at the mid-point of '
+                                     f'min..max ({(ch.pwm_min + ch.pwm_max) / 2:g}), got {ch.pwm_trim}: '
+                                     f'z = 0 would not be zero throttle')
 
 
 def _clip(x: float, lo: float, hi: float) -> float:

@@ -265,6 +265,8 @@ _SURGE_ROWS: Dict[str, _Row] = {
                               0.0, 1.0),
     'landing_recovery_time': (None, 'longest the landing cap is held before it starts to rise', 's', 0.0, 60.0),
     'landing_cap_rate': (None, 'rise rate of the landing cap after landing_recovery_time', '1/s', 0.001, 10.0),
+    'vent_hold_max': (None, 'jet out of the water longer than this: throttle 0 (capsized, beached or a stuck sensor)', 's', 0.5, 30.0),
+    'boost_full_speed': (None, 'speed reference from which the turn-boost throttle floor applies in full', 'm/s', 0.1, 10.0),
     'throttle_limit_timeout': (None, 'a pwc/ref/throttle_limit older than this is ignored', 's', 0.05, 10.0),
     'stale_timeout': ('cmd_timeout', 'odometry or speed reference older than this: throttle 0', 's', 0.05, 10.0),
     'max_dt': (None, 'longest integration step accepted', 's', 0.001, 1.0),

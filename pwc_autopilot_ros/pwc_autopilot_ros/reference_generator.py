@@ -27,6 +27,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Optional
 
+from pwc_msgs_py.frames import is_fresh
 from pwc_msgs_py.topics import SeaMode
 
 from .breadcrumbs import BreadcrumbParams, Breadcrumbs
@@ -153,15 +154,18 @@ class ReferenceGenerator:
                 or now - self._lead_rx > self.params.lead_timeout)
 
     def _hold(self, now, mode, failsafe, diag) -> References:
-        if self._held_heading is None:
-            self._held_heading = self.craft[3] if self.craft is not None else 0.0
+        if self._held_heading is None and self.craft is not None:
+            self._held_heading = self.craft[3]
+        # before any odometry there is no heading to hold: the craft's own (unknown) yaw is
+        # kept by publishing nothing new; 0 would swing the nozzle toward East at start-up
+        held = self._held_heading if self._held_heading is not None else float('nan')
         self.leash.reset(0.0)
         self._was_following = False
         self._hist.clear()
         self._hist_sum = [0.0, 0.0, 0.0]
         self.mode = mode
         diag.update(mode=mode.value, failsafe=failsafe.value)
-        return References(now, 0.0, self._held_heading, None, mode, failsafe, diag.get('gap'),
+        return References(now, 0.0, held, None, mode, failsafe, diag.get('gap'),
                           diag.get('distance_to_lead'), diag.get('cross_track_error', 0.0), diag)
 
     def _lay_breadcrumb(self, now: float, lx: float, ly: float) -> None:
@@ -202,7 +206,7 @@ class ReferenceGenerator:
             return self._hold(now, SeaMode.DISENGAGED, Failsafe.DISENGAGED, diag)
         if self.craft is None:
             return self._hold(now, self.mode, Failsafe.NO_ODOM, diag)
-        if now - self.craft[0] > self.params.odom_timeout:
+        if not is_fresh(self.craft[0], now, self.params.odom_timeout):
             return self._hold(now, self.mode, Failsafe.STALE_ODOM, diag)
         _, x, y, yaw, surge = self.craft
         if self.lead_lost(now):

@@ -176,11 +176,12 @@ class ReferenceGeneratorNode(Node):
         refs = rg.step(now)
         self.last_refs = refs
         self.m_speed.data = float(refs.speed_ref)
-        self.m_heading.data = float(wrap_angle(refs.heading_ref))
         lim = refs.throttle_limit
         self.m_limit.data = NO_THROTTLE_LIMIT if lim is None else float(min(max(lim, 0.0), 1.0))
         self.pub_speed.publish(self.m_speed)
-        self.pub_heading.publish(self.m_heading)
+        if math.isfinite(refs.heading_ref):   # no heading to hold before the first odometry
+            self.m_heading.data = float(wrap_angle(refs.heading_ref))
+            self.pub_heading.publish(self.m_heading)
         self.pub_limit.publish(self.m_limit)
         mode = refs.mode
         if mode is not self.last_mode or now - self.last_mode_pub >= MODE_REPUBLISH_PERIOD \
@@ -212,7 +213,7 @@ class ReferenceGeneratorNode(Node):
         d.set('mode', refs.mode)
         d.set('failsafe', refs.failsafe)
         d.set('speed_ref', round(refs.speed_ref, 3))
-        d.set('heading_ref', round(refs.heading_ref, 4))
+        d.set('heading_ref', round(refs.heading_ref, 4) if math.isfinite(refs.heading_ref) else None)
         d.set('throttle_limit', refs.throttle_limit)
         if refs.gap is not None:
             d.set('gap', round(refs.gap, 3))

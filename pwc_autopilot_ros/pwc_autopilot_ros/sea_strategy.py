@@ -263,7 +263,7 @@ class SeaStrategy:
             if r is not None:
                 corr = p.phase_gain * _wrap01(r - 0.5) * lam
                 corr = min(max(corr, -p.phase_correction_max), p.phase_correction_max)
-            return beta - side * g_ride, min(max(u + corr, 0.0), p.speed_max), None, RoughOption.RIDE_BETWEEN
+            return beta - side * g_ride, min(max(u + corr, 0.0), cap), None, RoughOption.RIDE_BETWEEN
         cruise = max(cap, 0.0)
         if r is not None and self.beam_turn_to_meet_feasible(max(surge, cruise, 0.5), wave.period, gamma):
             hit_now = self._prev_r is not None and r < self._prev_r - 0.5

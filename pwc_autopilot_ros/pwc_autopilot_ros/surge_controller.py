@@ -40,6 +40,8 @@ import math
 from dataclasses import dataclass
 from typing import Optional
 
+from pwc_msgs_py.frames import is_fresh
+
 from .pole_placement import PidGains, scheduled_surge_gains, steady_state_throttle
 
 
@@ -76,6 +78,8 @@ class SurgeControllerParams:
     landing_overshoot_max: float = 0.08  # landing_overshoot_max: cap after landing, fraction above pre-lift [-], [0, 1]
     landing_recovery_time: float = 8.0   # landing_recovery_time: longest the landing cap is held [s], [0, 60]
     landing_cap_rate: float = 0.1        # landing_cap_rate: rise rate of the cap after that [1/s], [0.001, 10]
+    vent_hold_max: float = 3.0           # vent_hold_max: jet out of the water longer than this -> throttle 0 [s], [0.5, 30]
+    boost_full_speed: float = 2.5        # boost_full_speed: speed reference from which the turn-boost floor is whole [m/s], [0.1, 10]
     throttle_limit_timeout: float = 1.0  # throttle_limit_timeout: a throttle limit older than this is ignored [s]
     stale_timeout: float = 0.5           # stale_timeout: odometry / reference older than this -> throttle 0 [s]
     max_dt: float = 0.2                  # max_dt: longest integration step accepted [s], range [0.001, 1]
@@ -107,6 +111,7 @@ class SurgeController:
         self._vent_demand: float = 0.0              # throttle wanted (no external limit) at lift-off
         self.last_demand: float = 0.0               # last throttle wanted before an external limit
         self._landing_t: float = 0.0
+        self._vent_since: Optional[float] = None    # when the jet left the water
 
     def gains(self, surge_speed: float) -> PidGains:
         p = self.params
@@ -141,9 +146,9 @@ class SurgeController:
             return self._zero(ThrottleReason.ESTOP)
         if speed_ref is None or surge_speed is None or ref_time is None or odom_time is None:
             return self._zero(ThrottleReason.NO_INPUT)
-        if now - odom_time > p.stale_timeout or not math.isfinite(surge_speed):
+        if not is_fresh(odom_time, now, p.stale_timeout) or not math.isfinite(surge_speed):
             return self._zero(ThrottleReason.STALE_ODOM)
-        if now - ref_time > p.stale_timeout or not math.isfinite(speed_ref):
+        if not is_fresh(ref_time, now, p.stale_timeout) or not math.isfinite(speed_ref):
             return self._zero(ThrottleReason.STALE_REFERENCE)
         if speed_ref <= 0.0:
             self._vent_hold = None
@@ -158,6 +163,15 @@ class SurgeController:
 
         # ventilation: hold the lift-off throttle, freeze the integrator
         if ventilated:
+            if self._vent_since is None:
+                self._vent_since = now
+            if now - self._vent_since > p.vent_hold_max:
+                # out of the water for longer than any wave lifts it: capsized, beached, or a stuck
+                # sensor: no throttle until the jet is back in the water
+                self._vent_hold = 0.0
+                self._vent_demand = 0.0
+                self.last_throttle = 0.0
+                return SurgeOutput(0.0, e, ThrottleReason.VENTILATED)
             if self._vent_hold is None:
                 self._vent_hold = self.last_throttle
                 # what the controller wanted before any external cap (the head-sea hit window
@@ -171,6 +185,7 @@ class SurgeController:
                 hold = min(hold, max(throttle_limit, 0.0))   # an external cap (head-sea hit) still holds
             self.last_throttle = hold
             return SurgeOutput(hold, e, ThrottleReason.VENTILATED)
+        self._vent_since = None
         if self._vent_hold is not None:   # just landed
             self._landing_cap = max(self._vent_hold, self._vent_demand) * (1.0 + p.landing_overshoot_max)
             self._landing_t = now
@@ -178,7 +193,10 @@ class SurgeController:
 
         g = self.gains(max(surge_speed, 0.0))
         ff = steady_state_throttle(speed_ref) if p.feedforward else 0.0
-        boost = self.turn_boost(heading_err)
+        # The boost (added, and a floor: a jet steers by thrust) shrinks with a low speed
+        # reference below boost_full_speed: it must never drive the craft faster than the leash
+        # asks (its stopping limit behind a lead that turns or stops).
+        boost = self.turn_boost(heading_err) * min(1.0, speed_ref / p.boost_full_speed)
         base = ff + g.kp * e + boost
         upper = p.throttle_max
         reason = ThrottleReason.OK
@@ -206,7 +224,7 @@ class SurgeController:
                 self.integral += 0.5 * (e + e_prev) * dt
                 i_max = p.integral_limit / g.ki
                 self.integral = min(max(self.integral, -i_max), i_max)
-        u = max(base + g.ki * self.integral, boost)   # the turn boost is also a floor: a jet steers by thrust
+        u = max(base + g.ki * self.integral, boost)   # the (scaled) boost is also a floor
         throttle = min(max(u, 0.0), upper)
         self.last_throttle = throttle
         self.last_demand = min(max(u, 0.0), upper_own)

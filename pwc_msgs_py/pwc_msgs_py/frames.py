@@ -134,3 +134,17 @@ def steer_topic_to_model(steer):
 def steer_model_to_topic(s):
     """Inverse of steer_topic_to_model."""
     return -s
+
+
+# --- time ------------------------------------------------------------------------
+
+def is_fresh(stamp, now, timeout):
+    """True when stamp is at most ``timeout`` old AND at most ``timeout`` in the future.
+
+    A stamp far ahead of the clock (a clock that went back: a simulator restarted;
+    a publisher on another time base) must not count as fresh for ever.
+    """
+    if stamp is None:
+        return False
+    age = now - stamp
+    return -timeout <= age <= timeout

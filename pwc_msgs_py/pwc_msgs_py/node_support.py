@@ -190,10 +190,11 @@ def subscribe_estop(node, callback):
     the latched value on start. Two readers hear both; callbacks are idempotent.
     """
     from std_msgs.msg import Bool
-    from .qos import latched_qos, volatile_reliable_qos
+    from .qos import data_subscription_qos, latched_qos
     from .topics import ESTOP
+    # the second reader is best-effort volatile: it matches any writer, reliable or not
     return (node.create_subscription(Bool, ESTOP, callback, latched_qos()),
-            node.create_subscription(Bool, ESTOP, callback, volatile_reliable_qos()))
+            node.create_subscription(Bool, ESTOP, callback, data_subscription_qos()))
 
 
 def now_seconds(node) -> float:
