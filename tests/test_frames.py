@@ -106,3 +106,11 @@ def test_twist_frd_flu_for_a_port_turn():
     # a craft turning to port: ENU yaw rate r_flu > 0 is NED r_frd < 0
     p, q, r = frames.flu_to_frd(0.0, 0.0, 0.3)
     assert r == -0.3
+
+
+def test_is_fresh_refuses_old_and_future_stamps():
+    assert frames.is_fresh(9.8, 10.0, 0.5)
+    assert not frames.is_fresh(9.0, 10.0, 0.5)          # old
+    assert not frames.is_fresh(200.0, 10.0, 0.5)        # from the future: a clock that went back
+    assert frames.is_fresh(10.3, 10.0, 0.5)             # a little ahead (clock granularity)
+    assert not frames.is_fresh(None, 10.0, 0.5)
