@@ -167,161 +167,236 @@ def _every(rate: float, dt: float) -> int:
     return max(1, int(round(1.0 / (rate * dt))))
 
 
+@dataclass(frozen=True)
+class TickSchedule:
+    """The plant steps between the mission's periodic ticks (run_mission and monte_carlo.run_batch)."""
+    dt: float
+    n_lead: int
+    n_ctrl: int
+    n_pub: int
+    n_odom: int
+    n_sea: int
+    n_rec: int
+    steps: int
+
+    @classmethod
+    def of(cls, cfg: MissionConfig, dt: float) -> 'TickSchedule':
+        n_ctrl = _every(cfg.control_rate, dt)
+        return cls(dt=dt, n_lead=_every(cfg.lead_rate, dt), n_ctrl=n_ctrl,
+                   n_pub=_every(cfg.lead_publish_rate, dt), n_odom=_every(cfg.odom_rate, dt),
+                   n_sea=_every(1.0 / cfg.sea_publish_period, dt),
+                   n_rec=max(n_ctrl, _every(cfg.record_rate, dt)), steps=int(round(cfg.duration / dt)))
+
+
+_LOGIC_KEYS = ('lx', 'ly', 'lyaw', 'lspeed', 'ex', 'ey', 'espeed', 'speed_ref', 'heading_ref', 'limit',
+               'rgap', 'rxte', 'throttle', 'steer', 'herr', 'height')
+
+
+class CaseAutopilot:
+    """One mission's lead boat, GNSS and autopilot logic, wired as the ROS nodes are.
+
+    The single implementation of the per-tick wiring: ``run_mission`` (one SimulatedCraft)
+    and ``monte_carlo.run_batch`` (one vectorised PlantModel for many cases) both drive one
+    of these per case with ``tick``; the plant side (stepping, plant outputs, plant-side
+    recording) stays with the caller.
+    """
+
+    def __init__(self, cfg: MissionConfig, values: dict, waves_active: bool):
+        self.cfg = cfg
+        self.values = values
+        self.lead = LeadBoatModel(**cfg.lead)
+        self.gnss = GnssModel(**cfg.gnss)
+        self.ltp = LocalTangentPlane(*cfg.datum)
+        self.ingest = LeadIngest(cfg.lead_filter, cfg.lead_validation, *cfg.datum)
+        self.refgen = ReferenceGenerator(cfg.reference)
+        self.surge = SurgeController(cfg.surge)
+        self.heading = HeadingController(cfg.heading)
+        sigma = self.gnss.noise_sigma if cfg.fix_sigma is None else cfg.fix_sigma
+        var = max(sigma, 0.01) ** 2
+        self.fix_cov = ((var, 0.0), (0.0, var))
+        self.lead_velocity = bool(cfg.lead_velocity)      # lead/velocity (GNSS Doppler) with each fix
+        self.waves_active = bool(waves_active)            # the plant's waves act (sea/wave_height > 0)
+        self.estop = False
+        self.lead_state = self.lead.state()
+        self.est = None
+        self.refs = None
+        self.wave_h_pub = 0.0
+        self.throttle, self.steer, self.last_herr = 0.0, 0.0, 0.0
+        self.odom = None                                   # (t, yaw, r, u, ventilated)
+        self.rec = {k: [] for k in _LOGIC_KEYS}
+        self.rec_mode, self.rec_fs, self.rec_diag = [], [], []
+
+    # -- operator inputs
+    def set_estop(self, on: bool):
+        self.estop = bool(on)
+        self.refgen.set_estop(self.estop)
+
+    def set_engaged(self, on: bool):
+        self.refgen.set_engaged(bool(on))
+
+    # -- the nodes
+    def publish_sea(self, now: float):
+        """The plant node's sea/wave_height, period, direction."""
+        v = self.values
+        self.wave_h_pub = float(v['waves.height']) if self.waves_active else 0.0
+        self.refgen.update_sea(now, height=self.wave_h_pub, period=float(v['waves.period']),
+                               direction=wrap_angle(float(v['waves.direction'])))
+
+    def lead_tick(self, now: float, step_dt: Optional[float]):
+        """lead_boat node: step the truth (unless step_dt is None), GNSS fixes -> lead_ingest."""
+        if step_dt is not None:
+            self.lead_state = self.lead.step(step_dt)
+        ls = self.lead_state
+        vel = ls.velocity if self.lead_velocity else (None, None)
+        for fix in self.gnss.update(now, ls.x, ls.y, *vel):
+            lat, lon, _ = self.ltp.to_geodetic(fix.x, fix.y)
+            self.ingest.on_fix(now, fix.stamp, lat, lon, 0.0, 0, self.fix_cov)
+            if fix.vx is not None:
+                self.ingest.on_velocity(now, fix.stamp, fix.vx, fix.vy)
+
+    def odom_update(self, now: float, t, x, y, yaw, u, r, ventilated, phase):
+        """Plant node outputs: pwc/odom, pwc/jet_ventilated, sea/wave_phase (None: no waves)."""
+        self.odom = (t, yaw, r, u, ventilated)
+        self.refgen.update_craft(t, x, y, yaw, u)
+        if phase is not None:
+            self.refgen.update_sea(now, phase=phase)
+
+    def lead_publish(self, now: float):
+        """lead_ingest publishes leash/lead."""
+        self.est = self.ingest.estimate(now)
+        if self.est is not None:
+            self.refgen.update_lead(self.est, received=now)
+
+    def control_tick(self, now: float):
+        """Reference generator, then the surge and heading controllers (commands in topic sign)."""
+        refs = self.refs = self.refgen.step(now)
+        o_t, o_yaw, o_r, o_u, o_vent = self.odom
+        self.last_herr = heading_error(refs.heading_ref, o_yaw)
+        so = self.surge.step(now, refs.speed_ref, now, o_u, o_t, heading_err=self.last_herr,
+                             ventilated=o_vent, estop=self.estop, throttle_limit=refs.throttle_limit,
+                             throttle_limit_time=now if refs.throttle_limit is not None else None)
+        ho = self.heading.step(now, refs.heading_ref, now, o_yaw, o_r, o_u, o_t, ventilated=o_vent,
+                               estop=self.estop)
+        self.throttle, self.steer = so.throttle, ho.steer
+
+    def record(self):
+        ls, est, refs = self.lead_state, self.est, self.refs
+        nan = math.nan
+        for key, v in (('lx', ls.x), ('ly', ls.y), ('lyaw', ls.yaw), ('lspeed', ls.speed),
+                       ('ex', est.x if est else nan), ('ey', est.y if est else nan),
+                       ('espeed', est.speed if est else nan),
+                       ('speed_ref', refs.speed_ref), ('heading_ref', refs.heading_ref),
+                       ('limit', nan if refs.throttle_limit is None else refs.throttle_limit),
+                       ('rgap', nan if refs.gap is None else refs.gap), ('rxte', refs.cross_track_error),
+                       ('throttle', self.throttle), ('steer', self.steer), ('herr', self.last_herr),
+                       ('height', self.wave_h_pub)):
+            self.rec[key].append(v)
+        self.rec_mode.append(refs.mode.value)
+        self.rec_fs.append(refs.failsafe.value)
+        self.rec_diag.append(refs.diagnostics)
+
+    def tick(self, k: int, now: float, sched: TickSchedule, odom: Optional[tuple] = None,
+             publish_sea: bool = False):
+        """Plant step k (time now), in the order of a tick: lead boat + GNSS, plant outputs
+        (``odom``: the odom_update arguments after now, given on odom ticks), sea publish,
+        leash/lead, reference generator + controllers, record."""
+        if k % sched.n_lead == 0:
+            self.lead_tick(now, sched.n_lead * sched.dt if k > 0 else None)
+        if odom is not None:
+            self.odom_update(now, *odom)
+        if publish_sea:
+            self.publish_sea(now)
+        if k % sched.n_pub == 0:
+            self.lead_publish(now)
+        if k % sched.n_ctrl == 0:
+            self.control_tick(now)
+        if k % sched.n_rec == 0:
+            self.record()
+
+    def result(self, t: np.ndarray, craft: Dict[str, np.ndarray], sea: Dict[str, np.ndarray],
+               hits_by_sector: Dict[str, np.ndarray], capsized: bool, end_time: float) -> MissionResult:
+        """The MissionResult of this case from the caller's plant-side series (at the record ticks):
+        craft x y yaw roll pitch u v r, sea phase hit ventilated."""
+        a = {k: np.asarray(v, dtype=float) for k, v in self.rec.items()}
+        lead_arr = np.column_stack([t, a['lx'], a['ly'], a['lyaw'], a['lspeed']])
+        craft_arr = np.column_stack([t, craft['x'], craft['y']])
+        tg, gap, xte = mission_metrics.gap_and_cross_track(craft_arr, lead_arr)
+        gap_full = np.full(len(t), np.nan)
+        xte_full = np.full(len(t), np.nan)
+        idx = np.searchsorted(t, tg)
+        gap_full[idx] = gap
+        xte_full[idx] = xte
+        return MissionResult(
+            config=self.cfg, t=t, craft=craft,
+            lead={'x': a['lx'], 'y': a['ly'], 'yaw': a['lyaw'], 'speed': a['lspeed']},
+            lead_estimate={'x': a['ex'], 'y': a['ey'], 'speed': a['espeed']},
+            refs={'speed': a['speed_ref'], 'heading': a['heading_ref'], 'throttle_limit': a['limit'],
+                  'gap': a['rgap'], 'cross_track': a['rxte']},
+            commands={'throttle': a['throttle'], 'steer': a['steer'], 'heading_error': a['herr']},
+            mode=self.rec_mode, failsafe=self.rec_fs,
+            sea={'phase': sea['phase'], 'hit': sea['hit'], 'ventilated': sea['ventilated'],
+                 'height': a['height']},
+            hits_by_sector=hits_by_sector, gap=gap_full, cross_track=xte_full, capsized=bool(capsized),
+            ingest_counters=self.ingest.diagnostics(end_time), diagnostics=self.rec_diag)
+
+
+_CRAFT_KEYS = ('x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r')
+
+
 def run_mission(cfg: MissionConfig) -> MissionResult:
     """Simulate one mission (see the module docstring)."""
     values = plant_defaults()
     values.update(cfg.plant)
     craft = SimulatedCraft(values)
-    dt = craft.dt
-    lead = LeadBoatModel(**cfg.lead)
-    gnss = GnssModel(**cfg.gnss)
-    ltp = LocalTangentPlane(*cfg.datum)
-    ingest = LeadIngest(cfg.lead_filter, cfg.lead_validation, *cfg.datum)
-    refgen = ReferenceGenerator(cfg.reference)
-    surge = SurgeController(cfg.surge)
-    heading = HeadingController(cfg.heading)
-    sigma = gnss.noise_sigma if cfg.fix_sigma is None else cfg.fix_sigma
-    var = max(sigma, 0.01) ** 2
-    fix_cov = ((var, 0.0), (0.0, var))
-
-    n_lead = _every(cfg.lead_rate, dt)
-    n_ctrl = _every(cfg.control_rate, dt)
-    n_pub = _every(cfg.lead_publish_rate, dt)
-    n_odom = _every(cfg.odom_rate, dt)
-    n_sea = _every(1.0 / cfg.sea_publish_period, dt)
-    n_rec = max(n_ctrl, _every(cfg.record_rate, dt))
-    steps = int(round(cfg.duration / dt))
+    sched = TickSchedule.of(cfg, craft.dt)
+    ap = CaseAutopilot(cfg, values, craft.waves_active)
     events = sorted(cfg.events, key=lambda e: e.t)
     ev_i = 0
-
-    estop = False
-    throttle_cmd, steer_cmd = 0.0, 0.0
-    refs = None
-    ref_t = None
-    odom = craft.state_enu()
-    odom_vent = craft.jet_ventilated
-    lead_state = lead.state()
-    est = None
-    sea_waves_were_active = craft.waves_active
-    last_herr = 0.0
     hit_since_rec = False
-    wave_h_pub = 0.0
-
-    rec = {k: [] for k in ('t', 'x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r', 'lx', 'ly', 'lyaw', 'lspeed',
-                           'ex', 'ey', 'espeed', 'speed_ref', 'heading_ref', 'limit', 'rgap', 'rxte',
-                           'throttle', 'steer', 'herr', 'phase', 'hit', 'vent', 'height')}
-    rec_mode, rec_fs, rec_diag = [], [], []
+    rec = {k: [] for k in ('t',) + _CRAFT_KEYS + ('phase', 'hit', 'vent')}
     rec_hits = {s: [] for s in SECTORS}
 
-    def publish_sea(now):
-        nonlocal wave_h_pub
-        wave_h_pub = float(values['waves.height']) if craft.waves_active else 0.0
-        refgen.update_sea(now, height=wave_h_pub, period=float(values['waves.period']),
-                          direction=wrap_angle(float(values['waves.direction'])))
-
-    publish_sea(0.0)
-    for k in range(steps + 1):
-        now = k * dt
+    ap.publish_sea(0.0)
+    for k in range(sched.steps + 1):
+        now = k * sched.dt
         # operator / test events
-        while ev_i < len(events) and events[ev_i].t <= now + 0.5 * dt:
+        while ev_i < len(events) and events[ev_i].t <= now + 0.5 * sched.dt:
             e = events[ev_i]
             if e.kind is EventKind.ESTOP:
-                estop = bool(e.value)
-                refgen.set_estop(estop)
+                ap.set_estop(bool(e.value))
             elif e.kind is EventKind.ENGAGE:
-                refgen.set_engaged(bool(e.value))
+                ap.set_engaged(bool(e.value))
             elif e.kind is EventKind.JET_LIFT:
                 craft.hold_jet_out(float(e.value))
             ev_i += 1
-        # lead boat node: truth and GNSS fixes -> lead_ingest
-        if k % n_lead == 0:
-            if k > 0:
-                lead_state = lead.step(n_lead * dt)
-            vel = lead_state.velocity if cfg.lead_velocity else (None, None)
-            for fix in gnss.update(now, lead_state.x, lead_state.y, *vel):
-                lat, lon, _ = ltp.to_geodetic(fix.x, fix.y)
-                ingest.on_fix(now, fix.stamp, lat, lon, 0.0, 0, fix_cov)
-                if fix.vx is not None:
-                    ingest.on_velocity(now, fix.stamp, fix.vx, fix.vy)
-        # plant node outputs
-        if k % n_odom == 0:
-            odom = craft.state_enu()
-            odom_vent = craft.jet_ventilated
-            refgen.update_craft(odom.t, odom.x, odom.y, odom.yaw, odom.u)
-            ph = craft.wave_phase
-            if ph is not None:
-                refgen.update_sea(now, phase=ph)
-        if craft.waves_active != sea_waves_were_active or k % n_sea == 0:
-            sea_waves_were_active = craft.waves_active
-            publish_sea(now)
-        # lead_ingest publishes leash/lead
-        if k % n_pub == 0:
-            est = ingest.estimate(now)
-            if est is not None:
-                refgen.update_lead(est, received=now)
-        # reference generator and controllers
-        if k % n_ctrl == 0:
-            refs = refgen.step(now)
-            ref_t = now
-            last_herr = heading_error(refs.heading_ref, odom.yaw)
-            so = surge.step(now, refs.speed_ref, ref_t, odom.u, odom.t, heading_err=last_herr,
-                            ventilated=odom_vent, estop=estop, throttle_limit=refs.throttle_limit,
-                            throttle_limit_time=ref_t if refs.throttle_limit is not None else None)
-            ho = heading.step(now, refs.heading_ref, ref_t, odom.yaw, odom.r, odom.u, odom.t,
-                              ventilated=odom_vent, estop=estop)
-            throttle_cmd, steer_cmd = so.throttle, ho.steer
-        # record
-        if k % n_rec == 0:
+        odom = None
+        if k % sched.n_odom == 0:
+            o = craft.state_enu()
+            odom = (o.t, o.x, o.y, o.yaw, o.u, o.r, craft.jet_ventilated, craft.wave_phase)
+        waves_now = craft.waves_active        # the plant node publishes the sea when the waves start
+        sea_due = waves_now != ap.waves_active or k % sched.n_sea == 0
+        ap.waves_active = waves_now
+        ap.tick(k, now, sched, odom=odom, publish_sea=sea_due)
+        if k % sched.n_rec == 0:
             s = craft.state_enu()
             for key, v in (('t', now), ('x', s.x), ('y', s.y), ('yaw', s.yaw), ('roll', s.roll),
                            ('pitch', s.pitch), ('u', s.u), ('v', s.v), ('r', s.r),
-                           ('lx', lead_state.x), ('ly', lead_state.y), ('lyaw', lead_state.yaw),
-                           ('lspeed', lead_state.speed),
-                           ('ex', est.x if est else math.nan), ('ey', est.y if est else math.nan),
-                           ('espeed', est.speed if est else math.nan),
-                           ('speed_ref', refs.speed_ref), ('heading_ref', refs.heading_ref),
-                           ('limit', math.nan if refs.throttle_limit is None else refs.throttle_limit),
-                           ('rgap', math.nan if refs.gap is None else refs.gap),
-                           ('rxte', refs.cross_track_error), ('throttle', throttle_cmd), ('steer', steer_cmd),
-                           ('herr', last_herr),
                            ('phase', math.nan if craft.wave_phase is None else craft.wave_phase),
-                           ('hit', hit_since_rec), ('vent', craft.jet_ventilated), ('height', wave_h_pub)):
+                           ('hit', hit_since_rec), ('vent', craft.jet_ventilated)):
                 rec[key].append(v)
             hit_since_rec = False
-            rec_mode.append(refs.mode.value)
-            rec_fs.append(refs.failsafe.value)
-            rec_diag.append(refs.diagnostics)
             hbs = craft.hits_by_sector
             for sct in SECTORS:
                 rec_hits[sct].append(hbs.get(sct, 0))
-        if k == steps:
+        if k == sched.steps:
             break
         # plant node: estop -> zero commands
-        thr, st = (0.0, 0.0) if estop else (throttle_cmd, steer_cmd)
+        thr, st = (0.0, 0.0) if ap.estop else (ap.throttle, ap.steer)
         craft.step(thr, steer_topic_to_model(st))
         hit_since_rec = hit_since_rec or craft.wave_hit
 
     a = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
-    t = a['t']
-    lead_arr = np.column_stack([t, a['lx'], a['ly'], a['lyaw'], a['lspeed']])
-    craft_arr = np.column_stack([t, a['x'], a['y']])
-    tg, gap, xte = mission_metrics.gap_and_cross_track(craft_arr, lead_arr)
-    gap_full = np.full(len(t), np.nan)
-    xte_full = np.full(len(t), np.nan)
-    idx = np.searchsorted(t, tg)
-    gap_full[idx] = gap
-    xte_full[idx] = xte
-    return MissionResult(
-        config=cfg, t=t,
-        craft={k: a[k] for k in ('x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r')},
-        lead={'x': a['lx'], 'y': a['ly'], 'yaw': a['lyaw'], 'speed': a['lspeed']},
-        lead_estimate={'x': a['ex'], 'y': a['ey'], 'speed': a['espeed']},
-        refs={'speed': a['speed_ref'], 'heading': a['heading_ref'], 'throttle_limit': a['limit'],
-              'gap': a['rgap'], 'cross_track': a['rxte']},
-        commands={'throttle': a['throttle'], 'steer': a['steer'], 'heading_error': a['herr']},
-        mode=rec_mode, failsafe=rec_fs,
-        sea={'phase': a['phase'], 'hit': a['hit'].astype(bool), 'ventilated': a['vent'].astype(bool),
-             'height': a['height']},
-        hits_by_sector={k: np.asarray(v, dtype=int) for k, v in rec_hits.items()},
-        gap=gap_full, cross_track=xte_full, capsized=craft.capsized,
-        ingest_counters=ingest.diagnostics(steps * dt), diagnostics=rec_diag)
+    sea = {'phase': a['phase'], 'hit': a['hit'].astype(bool), 'ventilated': a['vent'].astype(bool)}
+    return ap.result(a['t'], {k: a[k] for k in _CRAFT_KEYS}, sea,
+                     {k: np.asarray(v, dtype=int) for k, v in rec_hits.items()}, craft.capsized,
+                     sched.steps * sched.dt)

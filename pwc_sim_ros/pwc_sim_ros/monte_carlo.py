@@ -27,10 +27,10 @@ per-craft height, period and direction, which ``waves.PulseWaves`` /
 ``waves.IrregularWaves`` cannot take: they hold one scalar sea for all n), routed to
 their cases by ``SeaBatch``; the current is the plant's per-craft ``current_ned``.
 The autopilot logic (LeadIngest, ReferenceGenerator, SurgeController,
-HeadingController), the lead boat and the GNSS run as one Python object per case,
-at the rates of ``closed_loop.run_mission``, whose wiring ``run_batch`` repeats
-step for step (closed_loop.py steps one craft and cannot be stepped for a batch);
-tests/test_monte_carlo.py checks that a case run through both agrees.
+HeadingController), the lead boat and the GNSS run as one ``closed_loop.CaseAutopilot``
+per case: the same per-tick wiring (order, calls, recording, MissionResult assembly)
+``closed_loop.run_mission`` drives for its one SimulatedCraft, here fed from the batched
+plant; tests/test_monte_carlo.py checks that a case run through both agrees.
 
 Conventions of the table (degrees where a name ends ``_deg``):
 - ``wave_angle_deg``: the wave propagation direction relative to the lead's course,
@@ -71,20 +71,13 @@ from typing import List, Optional, Sequence
 
 import numpy as np
 
-from pwc_autopilot_ros.heading_controller import HeadingController
-from pwc_autopilot_ros.lead_ingest import LeadIngest
-from pwc_autopilot_ros.reference_generator import ReferenceGenerator
-from pwc_autopilot_ros.surge_controller import SurgeController
 from pwc_msgs_py.encounter import (EncounterPhase, EncounterSector, encounter_period as _encounter_period,
                                    encounter_sector_index, signed_encounter_frequency, wavelength)
-from pwc_msgs_py.frames import enu_yaw_to_ned_yaw, heading_error, ned_yaw_to_enu_yaw, wrap_angle
-from pwc_msgs_py.geodesy import LocalTangentPlane
+from pwc_msgs_py.frames import enu_yaw_to_ned_yaw, ned_yaw_to_enu_yaw, wrap_angle
 from pwc_msgs_py.topics import SeaMode
 
-from . import metrics as mission_metrics
-from .closed_loop import SECTORS, MissionConfig, MissionResult, _every, plant_defaults
-from .gnss_model import GnssModel
-from .lead_boat_model import LeadBoatModel
+from .closed_loop import (_CRAFT_KEYS, SECTORS, CaseAutopilot, MissionConfig, MissionResult, TickSchedule,
+                          plant_defaults)
 from .plant_model import PlantModel
 from .plant_setup import CurrentModel, SimulatedCraft, WaveModel
 from .waves import IrregularWaves, PulseWaves
@@ -395,57 +388,6 @@ class SeaBatch:
 
 
 # ---------------------------------------------------------------------------- the batch closed loop
-class _CaseLogic:
-    """One case's lead boat, GNSS and autopilot logic objects, wired as closed_loop.run_mission."""
-
-    def __init__(self, cfg: MissionConfig, values: dict, waves_active: bool):
-        self.cfg = cfg
-        self.values = values
-        self.lead = LeadBoatModel(**cfg.lead)
-        self.gnss = GnssModel(**cfg.gnss)
-        self.ingest = LeadIngest(cfg.lead_filter, cfg.lead_validation, *cfg.datum)
-        self.refgen = ReferenceGenerator(cfg.reference)
-        self.surge = SurgeController(cfg.surge)
-        self.heading = HeadingController(cfg.heading)
-        sigma = self.gnss.noise_sigma if cfg.fix_sigma is None else cfg.fix_sigma
-        var = max(sigma, 0.01) ** 2
-        self.fix_cov = ((var, 0.0), (0.0, var))
-        self.waves_active = waves_active
-        self.lead_velocity = bool(getattr(cfg, 'lead_velocity', False))   # lead/velocity (GNSS Doppler)
-        self.lead_state = self.lead.state()
-        self.est = None
-        self.refs = None
-        self.wave_h_pub = 0.0
-        self.throttle, self.steer, self.last_herr = 0.0, 0.0, 0.0
-        self.odom = None                       # (t, yaw, r, u, ventilated)
-        self.rec = {k: [] for k in ('lx', 'ly', 'lyaw', 'lspeed', 'ex', 'ey', 'espeed', 'speed_ref',
-                                    'heading_ref', 'limit', 'rgap', 'rxte', 'throttle', 'steer', 'herr',
-                                    'height')}
-        self.rec_mode, self.rec_fs, self.rec_diag = [], [], []
-
-    def publish_sea(self, now):
-        v = self.values
-        self.wave_h_pub = float(v['waves.height']) if self.waves_active else 0.0
-        self.refgen.update_sea(now, height=self.wave_h_pub, period=float(v['waves.period']),
-                               direction=wrap_angle(float(v['waves.direction'])))
-
-    def record(self):
-        ls, est, refs = self.lead_state, self.est, self.refs
-        nan = math.nan
-        for key, v in (('lx', ls.x), ('ly', ls.y), ('lyaw', ls.yaw), ('lspeed', ls.speed),
-                       ('ex', est.x if est else nan), ('ey', est.y if est else nan),
-                       ('espeed', est.speed if est else nan),
-                       ('speed_ref', refs.speed_ref), ('heading_ref', refs.heading_ref),
-                       ('limit', nan if refs.throttle_limit is None else refs.throttle_limit),
-                       ('rgap', nan if refs.gap is None else refs.gap), ('rxte', refs.cross_track_error),
-                       ('throttle', self.throttle), ('steer', self.steer), ('herr', self.last_herr),
-                       ('height', self.wave_h_pub)):
-            self.rec[key].append(v)
-        self.rec_mode.append(refs.mode.value)
-        self.rec_fs.append(refs.failsafe.value)
-        self.rec_diag.append(refs.diagnostics)
-
-
 @dataclass
 class BatchRun:
     """run_batch's output: one closed_loop.MissionResult per case and the plant-rate extremes."""
@@ -473,9 +415,9 @@ def _check_batchable(cfgs: Sequence[MissionConfig], values: Sequence[dict]):
 
 
 def run_batch(cfgs: Sequence[MissionConfig], progress=None) -> BatchRun:
-    """Simulate the missions together: one PlantModel(n) and SeaBatch, per-case logic objects.
+    """Simulate the missions together: one PlantModel(n) and SeaBatch, one closed_loop.CaseAutopilot per case.
 
-    The same wiring, rates, order within a tick and recording as closed_loop.run_mission
+    The wiring, rates, order within a tick and recording are CaseAutopilot's, as in closed_loop.run_mission
     (GNSS fixes with the lead's Doppler velocity when ``MissionConfig.lead_velocity``; no
     events, waves from t = 0): tests/test_monte_carlo.py holds the two in agreement.
     ``progress(now, duration)`` is called every ~10 % of the run.
@@ -501,17 +443,10 @@ def run_batch(cfgs: Sequence[MissionConfig], progress=None) -> BatchRun:
                 nu=np.vstack([s.plant.nu[0] for s in singles]))
     dt = singles[0].dt
     cfg0 = cfgs[0]
-    ltp = LocalTangentPlane(*cfg0.datum)
-    logic = [_CaseLogic(c, v, s.waves is not None) for c, v, s in zip(cfgs, values, singles)]
+    sched = TickSchedule.of(cfg0, dt)
+    logic = [CaseAutopilot(c, v, s.waves is not None) for c, v, s in zip(cfgs, values, singles)]
     waves_any = sea.has_waves
-
-    n_lead = _every(cfg0.lead_rate, dt)
-    n_ctrl = _every(cfg0.control_rate, dt)
-    n_pub = _every(cfg0.lead_publish_rate, dt)
-    n_odom = _every(cfg0.odom_rate, dt)
-    n_sea = _every(1.0 / cfg0.sea_publish_period, dt)
-    n_rec = max(n_ctrl, _every(cfg0.record_rate, dt))
-    steps = int(round(cfg0.duration / dt))
+    steps = sched.steps
     n_prog = max(1, steps // 10)
 
     throttle = np.zeros(n)
@@ -519,8 +454,7 @@ def run_batch(cfgs: Sequence[MissionConfig], progress=None) -> BatchRun:
     hit_since_rec = np.zeros(n, dtype=bool)
     max_roll = np.zeros(n)
     max_pitch = np.zeros(n)
-    rec_plant = {k: [] for k in ('t', 'x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r', 'phase', 'hit',
-                                 'vent')}
+    rec_plant = {k: [] for k in ('t',) + _CRAFT_KEYS + ('phase', 'hit', 'vent')}
     rec_hits = []
 
     def enu():
@@ -532,12 +466,10 @@ def run_batch(cfgs: Sequence[MissionConfig], progress=None) -> BatchRun:
         c.publish_sea(0.0)
     for k in range(steps + 1):
         now = k * dt
-        lead_tick = k % n_lead == 0
-        odom_tick = k % n_odom == 0
-        sea_tick = k % n_sea == 0
-        pub_tick = k % n_pub == 0
-        ctrl_tick = k % n_ctrl == 0
-        rec_tick = k % n_rec == 0
+        odom_tick = k % sched.n_odom == 0
+        sea_tick = k % sched.n_sea == 0
+        ctrl_tick = k % sched.n_ctrl == 0
+        rec_tick = k % sched.n_rec == 0
         if odom_tick:
             x, y, yaw, _roll, _pitch, u, _v, r = enu()
             xs, ys, yaws, us, rs = x.tolist(), y.tolist(), yaw.tolist(), u.tolist(), r.tolist()
@@ -545,43 +477,13 @@ def run_batch(cfgs: Sequence[MissionConfig], progress=None) -> BatchRun:
             phases = sea.phase.tolist() if sea.groups else [math.nan] * n
             t_odom = plant.time
         for i, c in enumerate(logic):
-            if lead_tick:
-                if k > 0:
-                    c.lead_state = c.lead.step(n_lead * dt)
-                ls = c.lead_state
-                fixes = c.gnss.update(now, ls.x, ls.y, *ls.velocity) if c.lead_velocity else \
-                    c.gnss.update(now, ls.x, ls.y)
-                for fix in fixes:
-                    lat, lon, _ = ltp.to_geodetic(fix.x, fix.y)
-                    c.ingest.on_fix(now, fix.stamp, lat, lon, 0.0, 0, c.fix_cov)
-                    if getattr(fix, 'vx', None) is not None:
-                        c.ingest.on_velocity(now, fix.stamp, fix.vx, fix.vy)
-            if odom_tick:
-                c.odom = (t_odom, yaws[i], rs[i], us[i], vents[i])
-                c.refgen.update_craft(t_odom, xs[i], ys[i], yaws[i], us[i])
-                if c.waves_active:
-                    c.refgen.update_sea(now, phase=phases[i])
-            if sea_tick:
-                c.publish_sea(now)
-            if pub_tick:
-                c.est = c.ingest.estimate(now)
-                if c.est is not None:
-                    c.refgen.update_lead(c.est, received=now)
+            odom = ((t_odom, xs[i], ys[i], yaws[i], us[i], rs[i], vents[i],
+                     phases[i] if c.waves_active else None) if odom_tick else None)
+            c.tick(k, now, sched, odom=odom, publish_sea=sea_tick)
             if ctrl_tick:
-                refs = c.refs = c.refgen.step(now)
-                o_t, o_yaw, o_r, o_u, o_vent = c.odom
-                c.last_herr = heading_error(refs.heading_ref, o_yaw)
-                so = c.surge.step(now, refs.speed_ref, now, o_u, o_t, heading_err=c.last_herr,
-                                  ventilated=o_vent, estop=False, throttle_limit=refs.throttle_limit,
-                                  throttle_limit_time=now if refs.throttle_limit is not None else None)
-                ho = c.heading.step(now, refs.heading_ref, now, o_yaw, o_r, o_u, o_t, ventilated=o_vent,
-                                    estop=False)
-                c.throttle, c.steer = so.throttle, ho.steer
-                throttle[i], steer[i] = so.throttle, ho.steer
-            if rec_tick:
-                c.record()
+                throttle[i], steer[i] = c.throttle, c.steer
         if rec_tick:
-            for key, arr in zip(('x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r'), enu()):
+            for key, arr in zip(_CRAFT_KEYS, enu()):
                 rec_plant[key].append(np.array(arr, dtype=float))
             rec_plant['t'].append(now)
             rec_plant['phase'].append(sea.phase if sea.groups else np.full(n, np.nan))
@@ -604,31 +506,14 @@ def run_batch(cfgs: Sequence[MissionConfig], progress=None) -> BatchRun:
     H = np.stack(rec_hits)                                                 # (samples, n, sectors)
     sector_col = {s.name.lower(): int(s) for s in EncounterSector}
     results = []
-    for i, (c, cfg) in enumerate(zip(logic, cfgs)):
-        a = {k: np.asarray(v, dtype=float) for k, v in c.rec.items()}
-        lead_arr = np.column_stack([t, a['lx'], a['ly'], a['lyaw'], a['lspeed']])
-        craft_arr = np.column_stack([t, P['x'][:, i], P['y'][:, i]])
-        tg, gap, xte = mission_metrics.gap_and_cross_track(craft_arr, lead_arr)
-        gap_full = np.full(len(t), np.nan)
-        xte_full = np.full(len(t), np.nan)
-        idx = np.searchsorted(t, tg)
-        gap_full[idx] = gap
-        xte_full[idx] = xte
+    for i, c in enumerate(logic):
         hits = {s: (H[:, i, sector_col[s]].astype(int) if waves_any[i] else np.zeros(len(t), dtype=int))
                 for s in SECTORS}
-        results.append(MissionResult(
-            config=cfg, t=t,
-            craft={k: P[k][:, i].copy() for k in ('x', 'y', 'yaw', 'roll', 'pitch', 'u', 'v', 'r')},
-            lead={'x': a['lx'], 'y': a['ly'], 'yaw': a['lyaw'], 'speed': a['lspeed']},
-            lead_estimate={'x': a['ex'], 'y': a['ey'], 'speed': a['espeed']},
-            refs={'speed': a['speed_ref'], 'heading': a['heading_ref'], 'throttle_limit': a['limit'],
-                  'gap': a['rgap'], 'cross_track': a['rxte']},
-            commands={'throttle': a['throttle'], 'steer': a['steer'], 'heading_error': a['herr']},
-            mode=c.rec_mode, failsafe=c.rec_fs,
-            sea={'phase': P['phase'][:, i].copy(), 'hit': P['hit'][:, i].astype(bool),
-                 'ventilated': P['vent'][:, i].astype(bool), 'height': a['height']},
-            hits_by_sector=hits, gap=gap_full, cross_track=xte_full, capsized=bool(plant.capsized[i]),
-            ingest_counters=c.ingest.diagnostics(steps * dt), diagnostics=c.rec_diag))
+        results.append(c.result(
+            t, {k: P[k][:, i].copy() for k in _CRAFT_KEYS},
+            {'phase': P['phase'][:, i].copy(), 'hit': P['hit'][:, i].astype(bool),
+             'ventilated': P['vent'][:, i].astype(bool)},
+            hits, bool(plant.capsized[i]), steps * dt))
     return BatchRun(results, max_roll, max_pitch, plant.capsized.copy(), time.perf_counter() - wall0)
 
 
