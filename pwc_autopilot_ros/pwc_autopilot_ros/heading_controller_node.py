@@ -17,16 +17,14 @@ import math
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from nav_msgs.msg import Odometry
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Float64
 
 from pwc_msgs_py import topics
-from pwc_msgs_py.messages import state_from_odometry
-from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, now_seconds, run_node,
-                                      subscribe_estop)
+from pwc_msgs_py.node_support import DiagnosticsPublisher, declare_parameters, now_seconds, run_node
 from pwc_msgs_py.qos import publisher_qos, subscription_qos
 
 from .heading_controller import GainsMode, HeadingController, SteerReason
+from .controller_inputs import ControllerInputs
 from .parameters import HEADING_CONTROLLER_PARAMS, build_heading_controller
 
 PARAMS = HEADING_CONTROLLER_PARAMS
@@ -42,14 +40,8 @@ class HeadingControllerNode(Node):
         self.pub = self.create_publisher(Float64, topics.CMD_STEER, publisher_qos(topics.CMD_STEER))
         self.create_subscription(Float64, topics.REF_HEADING, self._on_heading_ref,
                                  subscription_qos(topics.REF_HEADING))
-        self.create_subscription(Odometry, topics.PWC_ODOM, self._on_odom, subscription_qos(topics.PWC_ODOM))
-        self.create_subscription(Bool, topics.JET_VENTILATED, self._on_vent, subscription_qos(topics.JET_VENTILATED))
-        subscribe_estop(self, self._on_estop)
+        self.inputs = ControllerInputs(self, self.diag)
         self.heading_ref = self.ref_time = None
-        self.yaw = self.yaw_rate = self.surge = self.odom_time = None
-        self.ventilated = False
-        self.vent_time = None
-        self.estop = False
         self.last = None
         self.last_reason = None
         self.saturated_steps = 0
@@ -77,31 +69,15 @@ class HeadingControllerNode(Node):
             return
         self.heading_ref, self.ref_time = msg.data, now_seconds(self)
 
-    def _on_odom(self, msg):
-        try:
-            s = state_from_odometry(msg)
-        except ValueError:
-            self.diag.count('rejected_odom_non_finite')
-            return
-        self.yaw, self.yaw_rate, self.surge, self.odom_time = s.yaw, s.r, s.u, s.t
-
-    def _on_vent(self, msg):
-        self.ventilated, self.vent_time = bool(msg.data), now_seconds(self)
-
-    def _on_estop(self, msg):
-        if bool(msg.data) != self.estop:
-            self.diag.count('estop_changes')
-        self.estop = bool(msg.data)
-
     # -- step --------------------------------------------------------------------
     def _on_tick(self):
         now = now_seconds(self)
-        vent = (self.ventilated and self.vent_time is not None
-                and now - self.vent_time <= self.params['cmd_timeout'])
-        rate = self.yaw_rate if self.yaw_rate is not None else 0.0
-        surge = self.surge if self.surge is not None else 0.0
-        out = self.ctrl.step(now, self.heading_ref, self.ref_time, self.yaw, rate, surge, self.odom_time,
-                             vent, self.estop)
+        inp = self.inputs
+        o = inp.odom
+        vent = inp.ventilated_now(now, self.params['cmd_timeout'])
+        out = self.ctrl.step(now, self.heading_ref, self.ref_time, None if o is None else o.yaw,
+                             0.0 if o is None else o.r, 0.0 if o is None else o.u, inp.odom_time,
+                             vent, inp.estop)
         lim = self.steer_limit
         steer = out.steer
         if not math.isfinite(steer):
@@ -120,11 +96,9 @@ class HeadingControllerNode(Node):
         d = self.diag
         now = now_seconds(self)
         out = self.last
-        d.set('estop', self.estop)
-        d.set('ventilated', self.ventilated)
+        self.inputs.report(d, now)
         d.set('heading_ref', self.heading_ref)
-        d.set('yaw', self.yaw)
-        d.set('odom_age', None if self.odom_time is None else round(now - self.odom_time, 3))
+        d.set('yaw', None if self.inputs.odom is None else self.inputs.odom.yaw)
         d.set('ref_age', None if self.ref_time is None else round(now - self.ref_time, 3))
         d.set('saturated_steps', self.saturated_steps)
         if out is None:

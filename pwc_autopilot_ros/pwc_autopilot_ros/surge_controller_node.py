@@ -17,16 +17,14 @@ import math
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from nav_msgs.msg import Odometry
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Float64
 
 from pwc_msgs_py import topics
 from pwc_msgs_py.frames import heading_error
-from pwc_msgs_py.messages import state_from_odometry
-from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, now_seconds, run_node,
-                                      subscribe_estop)
+from pwc_msgs_py.node_support import DiagnosticsPublisher, declare_parameters, now_seconds, run_node
 from pwc_msgs_py.qos import publisher_qos, subscription_qos
 
+from .controller_inputs import ControllerInputs
 from .parameters import SURGE_CONTROLLER_PARAMS, build_surge_controller
 from .surge_controller import GainsMode, SurgeController, ThrottleReason
 
@@ -45,16 +43,10 @@ class SurgeControllerNode(Node):
                                  subscription_qos(topics.REF_THROTTLE_LIMIT))
         self.create_subscription(Float64, topics.REF_HEADING, self._on_heading_ref,
                                  subscription_qos(topics.REF_HEADING))
-        self.create_subscription(Odometry, topics.PWC_ODOM, self._on_odom, subscription_qos(topics.PWC_ODOM))
-        self.create_subscription(Bool, topics.JET_VENTILATED, self._on_vent, subscription_qos(topics.JET_VENTILATED))
-        subscribe_estop(self, self._on_estop)
+        self.inputs = ControllerInputs(self, self.diag)
         self.speed_ref = self.ref_time = None
         self.limit = self.limit_time = None
         self.heading_ref = self.heading_ref_time = None
-        self.surge = self.yaw = self.odom_time = None
-        self.ventilated = False
-        self.vent_time = None
-        self.estop = False
         self.last = None
         self.last_reason = None
         self.msg = Float64()
@@ -92,33 +84,19 @@ class SurgeControllerNode(Node):
             return
         self.heading_ref, self.heading_ref_time = msg.data, now_seconds(self)
 
-    def _on_odom(self, msg):
-        try:
-            s = state_from_odometry(msg)
-        except ValueError:
-            self.diag.count('rejected_odom_non_finite')
-            return
-        self.surge, self.yaw, self.odom_time = s.u, s.yaw, s.t
-
-    def _on_vent(self, msg):
-        self.ventilated, self.vent_time = bool(msg.data), now_seconds(self)
-
-    def _on_estop(self, msg):
-        if bool(msg.data) != self.estop:
-            self.diag.count('estop_changes')
-        self.estop = bool(msg.data)
-
     # -- step --------------------------------------------------------------------
     def _on_tick(self):
         now = now_seconds(self)
         timeout = self.params['cmd_timeout']
         err = None
-        if (self.heading_ref is not None and self.yaw is not None
+        inp = self.inputs
+        o = inp.odom
+        if (self.heading_ref is not None and o is not None
                 and now - self.heading_ref_time <= timeout):
-            err = heading_error(self.heading_ref, self.yaw)
-        vent = self.ventilated and self.vent_time is not None and now - self.vent_time <= timeout
-        out = self.ctrl.step(now, self.speed_ref, self.ref_time, self.surge, self.odom_time, err, vent,
-                             self.estop, self.limit, self.limit_time)
+            err = heading_error(self.heading_ref, o.yaw)
+        vent = inp.ventilated_now(now, timeout)
+        out = self.ctrl.step(now, self.speed_ref, self.ref_time, None if o is None else o.u, inp.odom_time, err,
+                             vent, inp.estop, self.limit, self.limit_time)
         throttle = out.throttle
         if not (throttle >= 0.0):      # NaN guard: never publish a non-finite or negative command
             throttle = 0.0
@@ -134,12 +112,10 @@ class SurgeControllerNode(Node):
         d = self.diag
         now = now_seconds(self)
         out = self.last
-        d.set('estop', self.estop)
-        d.set('ventilated', self.ventilated)
+        self.inputs.report(d, now)
         d.set('speed_ref', self.speed_ref)
-        d.set('surge_speed', self.surge)
+        d.set('surge_speed', None if self.inputs.odom is None else self.inputs.odom.u)
         d.set('throttle_limit', self.limit)
-        d.set('odom_age', None if self.odom_time is None else round(now - self.odom_time, 3))
         d.set('ref_age', None if self.ref_time is None else round(now - self.ref_time, 3))
         if out is None:
             d.status(DiagnosticsPublisher.WARN, 'no step yet')

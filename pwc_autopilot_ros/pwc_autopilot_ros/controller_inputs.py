@@ -1,0 +1,63 @@
+"""The inputs both controller nodes take the same way: pwc/odom, pwc/jet_ventilated, pwc/estop.
+
+rclpy-facing (it creates subscriptions on the node it is given); the controllers'
+logic stays in surge_controller.py / heading_controller.py.
+"""
+from __future__ import annotations
+
+from typing import Optional
+
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Bool
+
+from pwc_msgs_py import topics
+from pwc_msgs_py.messages import CraftState, state_from_odometry
+from pwc_msgs_py.node_support import now_seconds, subscribe_estop
+from pwc_msgs_py.qos import subscription_qos
+
+
+class ControllerInputs:
+    """Latest craft state (by its header stamp), ventilation (by receipt time) and estop.
+
+    A non-finite odometry message is counted (rejected_odom_non_finite) and ignored,
+    so it goes stale rather than through.
+    """
+
+    def __init__(self, node, diag):
+        self._node = node
+        self._diag = diag
+        self.odom: Optional[CraftState] = None
+        self.ventilated = False
+        self.vent_time: Optional[float] = None
+        self.estop = False
+        node.create_subscription(Odometry, topics.PWC_ODOM, self._on_odom, subscription_qos(topics.PWC_ODOM))
+        node.create_subscription(Bool, topics.JET_VENTILATED, self._on_vent,
+                                 subscription_qos(topics.JET_VENTILATED))
+        subscribe_estop(node, self._on_estop)
+
+    @property
+    def odom_time(self) -> Optional[float]:
+        return None if self.odom is None else self.odom.t
+
+    def ventilated_now(self, now: float, timeout: float) -> bool:
+        """Ventilated, by a message no older than timeout (an old 'true' is not believed)."""
+        return self.ventilated and self.vent_time is not None and now - self.vent_time <= timeout
+
+    def report(self, diag, now: float) -> None:
+        diag.set('estop', self.estop)
+        diag.set('ventilated', self.ventilated)
+        diag.set('odom_age', None if self.odom is None else round(now - self.odom.t, 3))
+
+    def _on_odom(self, msg):
+        try:
+            self.odom = state_from_odometry(msg)
+        except ValueError:
+            self._diag.count('rejected_odom_non_finite')
+
+    def _on_vent(self, msg):
+        self.ventilated, self.vent_time = bool(msg.data), now_seconds(self._node)
+
+    def _on_estop(self, msg):
+        if bool(msg.data) != self.estop:
+            self._diag.count('estop_changes')
+        self.estop = bool(msg.data)
