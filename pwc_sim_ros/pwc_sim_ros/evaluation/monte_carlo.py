@@ -255,7 +255,8 @@ class BatchPulseWaves(WaveBookkeeping):
 class BatchIrregularWaves(WaveBookkeeping):
     """waves.IrregularWaves with a sea of its own for each craft: the components of n one-craft
     IrregularWaves stacked into (n, K) arrays; update / elevation are IrregularWaves' equations
-    (Froude-Krylov / hydrostatic long-wave forces with hull averaging, thesis sec. 7.3.1) row by row."""
+    (waves.long_wave_loads: Froude-Krylov / hydrostatic long-wave forces with hull averaging and
+    the linear damping of the orbital velocity, resolved into body axes; thesis sec. 7.3.1) row by row."""
 
     def __init__(self, singles: Sequence[IrregularWaves]):
         super().__init__(len(singles))
@@ -271,6 +272,7 @@ class BatchIrregularWaves(WaveBookkeeping):
         self.phase_offset, self._kn, self._ke = st('phase_offset'), st('_kn'), st('_ke')
         self.heave_stiffness, self.roll_stiffness = st('heave_stiffness'), st('roll_stiffness')
         self.pitch_stiffness, self.horizontal_gain = st('pitch_stiffness'), st('horizontal_gain')
+        self.linear_damping = st('linear_damping')                         # (n, 3) [N s/m]
         self.peak_index = np.array([s.peak_index for s in singles], dtype=np.int64)
         self.g, self.length, self.beam, self.hull_averaging = s0.g, s0.length, s0.beam, s0.hull_averaging
         self._reset_crests()

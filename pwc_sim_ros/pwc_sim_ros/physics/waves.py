@@ -26,6 +26,7 @@ import numpy as np
 
 from pwc_msgs_py.frames import wrap_angle
 
+from pwc_sim_ros.physics.craft_parameters import CraftParameters
 from pwc_msgs_py.encounter import (GRAVITY, EncounterPhase, EncounterSector, encounter_period as _encounter_period,
                         encounter_sector_index, signed_encounter_frequency, wave_frequency)
 
@@ -39,6 +40,31 @@ GM_T = 0.625                # transverse metacentric height [m]
 GM_L = 3.47                 # longitudinal metacentric height [m]
 
 N_SECTORS = len(EncounterSector)
+
+
+def level_to_body(fx, fy, fz, phi, theta):
+    """Body (FRD) components of a force given in the craft's level frame [N].
+
+    The level frame has x forward along the heading and horizontal, y to starboard
+    and horizontal, z down along the NED vertical. Body = R_x(phi)^T R_y(theta)^T f,
+    the roll-pitch part of R_b^n(Theta)^T (thesis eq. 10):
+
+        X = cos(theta) fx - sin(theta) fz
+        Y = cos(phi) fy + sin(phi) (sin(theta) fx + cos(theta) fz)
+        Z = -sin(phi) fy + cos(phi) (sin(theta) fx + cos(theta) fz)
+
+    A purely vertical fz gives fz [-sin theta, cos theta sin phi, cos theta cos phi],
+    the same projection as the plant's restoring force (force rows of eq. 37). Wave
+    forces that are vertical or horizontal in the world (buoyancy of the wave,
+    Froude-Krylov slope force of the irregular sea) go through here, so that a craft
+    riding with the surface feels wave load and restoring cancel in every body axis.
+    (PulseWaves' push stays along body z as eq. 99 for now: docs/plant.md.)
+    Accepts floats or numpy arrays (then broadcast elementwise).
+    """
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    zt = st * fx + ct * fz
+    return ct * fx - st * fz, cf * fy + sf * zt, -sf * fy + cf * zt
 
 
 class WaveBookkeeping:
@@ -269,6 +295,56 @@ def sample_spreading(rng: np.random.Generator, size: int, s: float | None) -> np
     return np.interp(rng.uniform(0.0, 1.0, size), cdf, grid)
 
 
+def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_stiffness,
+                    pitch_stiffness, horizontal_gain, linear_damping) -> np.ndarray:
+    """Body-frame generalised force (n, 6) of an irregular sea on a short craft [N, N m].
+
+    a, kx, ky, arg: (n, K) hull-averaged amplitudes [m], wave-number components along
+    the heading and to starboard [rad/m], phases [rad] at the CG; omega (K,) or (n, K)
+    [rad/s]; phi, theta (n,) [rad]; stiffnesses and gain scalars or (n,); linear_damping
+    (3,) or (n, 3): the plant's linear surge, sway, heave damping [N s/m].
+
+    Level frame (x_l along the heading, horizontal; z_l down), long-wave limit:
+
+        zeta = sum a cos(arg),  dzeta/dx_l = sum a kx sin(arg),  dzeta/dy_l = sum a ky sin(arg)
+        Froude-Krylov + hydrostatic: F_l = (-c_h m g dzeta/dx_l, -c_h m g dzeta/dy_l, -rho g A_wp zeta)
+        surface orbital velocity (deep water): v_l = (sum a omega cos(arg) kx / k,
+                                                      sum a omega cos(arg) ky / k,
+                                                      sum a omega sin(arg))   (z_l down)
+
+    Both are resolved into body axes with R_b^n(Theta)^T (eq. 10, ``level_to_body``),
+    the frame of the plant's restoring force (eq. 37 force rows) and damping. The
+    force is F_body + D_lin v_body: the plant damps the craft's velocity through still
+    water, D_lin nu; damping acts on the velocity relative to the water, D_lin (nu - v),
+    so the wave supplies + D_lin v (the relative-motion form of the long-wave
+    excitation, strip theory's B zeta_dot term). Without it the heave damping of a
+    craft heaving with the surface, projected on the pitched hull, pushed a
+    free-floating craft into the waves at ~0.35 m/s (Hs 1.2 m, Tp 6 s). Only the
+    linear damping is split so; the quadratic part stays on the absolute velocity.
+    Moments: K = -m g GM_T dzeta/dy_l, M = +m g GM_L dzeta/dx_l (small-angle, as the
+    plant's eq. 38 restoring).
+    """
+    c, s = np.cos(arg), np.sin(arg)
+    zeta = np.sum(a * c, axis=1)
+    slope_x = np.sum(a * kx * s, axis=1)
+    slope_y = np.sum(a * ky * s, axis=1)
+    k = np.hypot(kx, ky)
+    ac = a * omega * c / np.where(k > 0.0, k, 1.0)
+    fx, fy, fz = level_to_body(-horizontal_gain * slope_x, -horizontal_gain * slope_y,
+                               -heave_stiffness * zeta, phi, theta)
+    vx, vy, vz = level_to_body(np.sum(ac * kx, axis=1), np.sum(ac * ky, axis=1),
+                               np.sum(a * omega * s, axis=1), phi, theta)
+    d = np.asarray(linear_damping, dtype=float)
+    d = d[None, :] if d.ndim == 1 else d
+    tau = np.zeros((len(zeta), 6))
+    tau[:, 0] = fx + d[:, 0] * vx
+    tau[:, 1] = fy + d[:, 1] * vy
+    tau[:, 2] = fz + d[:, 2] * vz
+    tau[:, 3] = -roll_stiffness * slope_y
+    tau[:, 4] = pitch_stiffness * slope_x
+    return tau
+
+
 class IrregularWaves(_WaveBase):
     """Irregular short-crested sea: seeded random-phase superposition (thesis sec. 7.3.1, 8).
 
@@ -288,15 +364,30 @@ class IrregularWaves(_WaveBase):
     rectangular waterplane L x B (each component weighted by
     sinc(k_x L / 2) sinc(k_y B / 2), which removes waves shorter than the hull):
 
-        Z = -rho g A_wp zeta                 (surface above rest -> upward force)
-        K = -m g GM_T * dzeta/dy_body        (surface rising to starboard -> roll to port)
-        M = +m g GM_L * dzeta/dx_body        (surface rising ahead -> bow up)
-        X = -c_h m g dzeta/dx_body,  Y = -c_h m g dzeta/dy_body
+        Z_l = -rho g A_wp zeta               (surface above rest -> upward force)
+        X_l = -c_h m g dzeta/dx_l,  Y_l = -c_h m g dzeta/dy_l
                                              (Froude-Krylov horizontal force, surfing)
+        K = -m g GM_T * dzeta/dy_l           (surface rising to starboard -> roll to port)
+        M = +m g GM_L * dzeta/dx_l           (surface rising ahead -> bow up)
 
-    with m g = rho g Vol, Vol = m / rho. The plant's own restoring forces act
-    on z, phi, theta about the calm surface; together they restore towards
-    the local surface. No radiation, diffraction or second-order drift.
+    with m g = rho g Vol, Vol = m / rho, and x_l, y_l, z_l the craft's level
+    frame (x_l along the heading, horizontal; z_l down, NED vertical). The
+    forces are vertical and horizontal in the world, so (X_l, Y_l, Z_l) is
+    resolved into body axes with the craft's roll and pitch, R_b^n^T (eq. 10,
+    ``level_to_body``), exactly as the plant resolves its NED-vertical heave
+    restoring force rho g A_wp D (force rows of eq. 37). The plant's restoring
+    acts on D, phi, theta about the calm surface; with the wave force in the
+    same frame the two add to -rho g A_wp (D + zeta) along the vertical, which
+    vanishes in every body axis for a craft riding with the surface. (A body-z
+    wave force left k_z D sin(theta) of the restoring force in surge
+    unbalanced: about -1.8 kN mean in a 2 m head sea, which drove the craft
+    astern.) The moments keep the small-angle form, like the plant's eq. 38
+    restoring moments. The plant's linear surge, sway and heave damping act
+    on the velocity through still water; the sea adds D_lin times the surface's
+    orbital velocity (``long_wave_loads``), so they act on the velocity relative
+    to the water. ``linear_damping``: those three coefficients [N s/m], by
+    default CraftParameters' (the plant node passes its craft's). No radiation
+    or diffraction beyond that, no second-order drift force.
 
     Phase and hits: r is the phase of the peak component at the craft, so r = 0
     when one of its crests passes the CG; r runs forward in time whatever the
@@ -311,7 +402,8 @@ class IrregularWaves(_WaveBase):
                  rho: float = RHO_WATER, g: float = GRAVITY, mass: float = CRAFT_MASS,
                  waterplane_area: float = WATERPLANE_AREA, length: float = CRAFT_LENGTH,
                  beam: float = CRAFT_BEAM, gm_t: float = GM_T, gm_l: float = GM_L,
-                 horizontal_coefficient: float = 1.0, hull_averaging: bool = True):
+                 horizontal_coefficient: float = 1.0, hull_averaging: bool = True,
+                 linear_damping=None):
         super().__init__(n, height, peak_period, direction)
         if peak_period <= 0.0:
             raise ValueError('peak period must be positive')
@@ -328,6 +420,10 @@ class IrregularWaves(_WaveBase):
         self.length = float(length)
         self.beam = float(beam)
         self.hull_averaging = bool(hull_averaging)
+        if linear_damping is None:
+            c = CraftParameters()
+            linear_damping = (c.surge_damping_linear, c.sway_damping_linear, c.heave_damping_linear)
+        self.linear_damping = np.array(linear_damping, dtype=float)      # (3,) [N s/m]
 
         rng = np.random.default_rng(seed)
         k_n = int(n_components)
@@ -388,16 +484,8 @@ def irregular_sea_update(w, t: float, eta: np.ndarray, nu: np.ndarray) -> np.nda
     if w.hull_averaging:
         a = a * (np.sinc(kx * (w.length / (2.0 * math.pi)))
                  * np.sinc(ky * (w.beam / (2.0 * math.pi))))
-    c, s = np.cos(arg), np.sin(arg)
-    zeta = np.sum(a * c, axis=1)
-    slope_x = np.sum(a * kx * s, axis=1)                  # d zeta / d x_body
-    slope_y = np.sum(a * ky * s, axis=1)                  # d zeta / d y_body (starboard)
-    tau = np.zeros((w.n, 6))
-    tau[:, 0] = -w.horizontal_gain * slope_x
-    tau[:, 1] = -w.horizontal_gain * slope_y
-    tau[:, 2] = -w.heave_stiffness * zeta
-    tau[:, 3] = -w.roll_stiffness * slope_y
-    tau[:, 4] = w.pitch_stiffness * slope_x
+    tau = long_wave_loads(a, kx, ky, w.omega, arg, eta[:, 3], eta[:, 4], w.heave_stiffness, w.roll_stiffness,
+                          w.pitch_stiffness, w.horizontal_gain, w.linear_damping)
 
     # encounter phase of the peak component, and hits (crest passing the CG)
     gamma = wrap_angle(w.direction - psi)

@@ -1,0 +1,88 @@
+"""Wave forces and the plant's restoring in one frame (issue 12), on the plant, no ROS.
+
+The wave loads that are vertical or horizontal in the world (the irregular sea's
+Froude-Krylov / hydrostatic force) are resolved into body axes
+with the craft's attitude, as the plant's NED-vertical heave restoring force is
+(thesis eq. 10, force rows of eq. 37). In a body-z frame the restoring's surge
+component k_z D sin(theta) went unbalanced and an irregular head sea of Hs 2 m,
+Tp 5 s drove a craft held at 5 m/s throttle astern (-4 m/s mean).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from pwc_sim_ros.physics import hydrodynamics as hd
+from pwc_sim_ros.physics.craft_parameters import CraftParameters
+from pwc_sim_ros.physics.identification import throttle_for_speed
+from pwc_sim_ros.physics.plant_model import PlantModel
+from pwc_sim_ros.physics.waves import IrregularWaves, wave_spectrum
+
+DT = 0.01
+CALM_SPEED = 5.0      # [m/s], the throttle below is eq. 53 = eq. 55 at this speed
+
+
+def made_good(plant, heading, duration):
+    """Mean speed over ground along the initial heading [m/s]."""
+    return (plant.eta[0, 0] * math.cos(heading) + plant.eta[0, 1] * math.sin(heading)) / duration
+
+
+def test_wave_force_on_a_pitched_and_heeled_craft_is_vertical_in_the_world():
+    """A craft riding with the surface: wave load and restoring cancel in every body axis."""
+    craft = CraftParameters()
+    sea = IrregularWaves(1, 1.5, 6.0, 0.0, hull_averaging=False, horizontal_coefficient=0.0,
+                         linear_damping=(0.0, 0.0, 0.0), seed=4)
+    for t, phi, theta in ((1.0, 0.0, 0.25), (2.3, -0.3, 0.1), (7.7, 0.4, -0.35)):
+        zeta = sea.elevation(t, [0.0], [0.0])[0]
+        eta = np.array([[0.0, 0.0, -zeta, phi, theta, 2.0]])        # CG on the local surface
+        tau = sea.update(t, eta, np.zeros((1, 6)))[0]
+        net = tau[:3] - hd.restoring_force(eta, craft)[0, :3]
+        assert abs(zeta) > 0.05
+        assert np.all(np.abs(net) < 1e-6 * craft.heave_stiffness)
+
+
+@pytest.mark.parametrize('peak_period', [5.0, 7.0])
+def test_irregular_head_sea_leaves_the_craft_most_of_its_calm_water_speed(peak_period):
+    """Issue 12's case: Hs 2 m head sea, throttle held for 5 m/s, 90 s. Before: -4 m/s mean at
+    Tp 5 s. Now about 4.8-5.0 m/s; a head sea never adds speed (no added thrust from waves)."""
+    craft = CraftParameters()
+    thr = throttle_for_speed(CALM_SPEED, craft)
+    heading = math.pi                                 # waves travel North, craft heads South
+    plant = PlantModel(1, craft=craft, disturbances=[IrregularWaves(1, 2.0, peak_period, 0.0, seed=0)])
+    plant.reset(eta=[0, 0, 0, 0, 0, heading], nu=[CALM_SPEED, 0, 0, 0, 0, 0], throttle=thr)
+    duration = 90.0
+    u = []
+    for _ in range(int(duration / DT)):
+        plant.step(thr, 0.0, DT)
+        u.append(plant.nu[0, 0])
+    print(f'Tp {peak_period}: made good {made_good(plant, heading, duration):.2f} m/s, '
+          f'mean u {np.mean(u):.2f}, min u {np.min(u):.2f}')
+    assert not plant.capsized[0]
+    assert 0.5 * CALM_SPEED <= made_good(plant, heading, duration) <= 1.01 * CALM_SPEED
+    assert min(u) > 0.0                               # never driven astern
+
+
+def stokes_drift(height, peak_period):
+    """Surface Stokes drift of the JONSWAP sea, int 2 omega^3 / g S(omega) d omega [m/s] (Kenyon 1969)."""
+    w = np.linspace(0.01, 8.0 * math.pi / peak_period, 20000)
+    return float(np.trapezoid(2.0 * w ** 3 / 9.81 * wave_spectrum(w, height, peak_period), w))
+
+
+@pytest.mark.parametrize('heading_deg', [180.0, 90.0])
+def test_free_floating_craft_drifts_no_faster_than_second_order_drift(heading_deg):
+    """No thrust, Hs 1.2 m, Tp 6 s, 120 s. A hull 3.35 m long in 56 m waves moves with the
+    water particles; their mean (Lagrangian) drift is the Stokes drift, 0.05 m/s here, and the
+    reflected-wave drift force of so short a body is of higher order still. The model has no
+    second-order force; what drift it shows comes from second-order coupling of the rigid-body
+    motion, measured 0.08 m/s (head) and 0.04 m/s (beam). Bound: 3 x the Stokes drift.
+    With the heave force along body z it was 1.9 m/s head-on (0.17 m/s beam-on); with the
+    frame fixed but damping against still water, 0.35-0.48 m/s head-on, into the waves."""
+    assert stokes_drift(1.2, 6.0) == pytest.approx(0.050, abs=0.005)
+    plant = PlantModel(1, disturbances=[IrregularWaves(1, 1.2, 6.0, 0.0, seed=0)])
+    plant.reset(eta=[0, 0, 0, 0, 0, math.radians(heading_deg)])
+    duration = 120.0
+    for _ in range(int(duration / DT)):
+        plant.step(0.0, 0.0, DT)
+    drift = math.hypot(plant.eta[0, 0], plant.eta[0, 1]) / duration
+    print(f'heading {heading_deg}: drift {drift:.3f} m/s')
+    assert drift < 3.0 * stokes_drift(1.2, 6.0)
