@@ -26,7 +26,9 @@
     waves.seed: 0
     # cos-2s directional spreading exponent (irregular) range [0.0, 100.0]
     waves.spreading_s: 10.0
-    # pulse model vertical force at waves.reference_height (thesis 5.4.3) [N] range [0.0, 50000.0]
+    # pulse model hit size: slope (the wave slope's moment, matched to the irregular sea), height (waves.pulse_force scaled by Hs/waves.reference_height) or constant (the thesis's waves.pulse_force) one of slope, height, constant
+    waves.pulse_scaling: "slope"
+    # pulse model vertical force at waves.reference_height (thesis 5.4.3; pulse_scaling height or constant) [N] range [0.0, 50000.0]
     waves.pulse_force: 5000.0
     # wave height at which the pulse force is waves.pulse_force [m] range [0.1, 10.0]
     waves.reference_height: 1.8
@@ -42,8 +44,8 @@
     steer_rate_deg: 90.0
     # first-order throttle lag [s] range [0.0, 5.0]
     throttle_time_constant: 0.2
-    # roll beyond which the craft is capsized (thrust ends) [deg] range [10.0, 180.0]
-    capsize_roll_deg: 60.0
+    # roll beyond which the craft is capsized (thrust ends); default the hull's angle of vanishing stability (python -m pwc_sim_ros.hydrostatics) [deg] range [10.0, 180.0]
+    capsize_roll_deg: 91.3
     # jet nozzle depth below the still waterline at rest [m] range [0.01, 1.0]
     nozzle_depth: 0.2
     # simulated seconds per wall second range [0.05, 50.0]

@@ -38,6 +38,7 @@
       seed: 0
       start_time: 0.0
       spreading_s: 10.0
+      pulse_scaling: slope
       pulse_force: 5000.0
       reference_height: 1.8
     current:
@@ -47,5 +48,5 @@
     steer_limit_deg: 24.0
     steer_rate_deg: 90.0
     throttle_time_constant: 0.2
-    capsize_roll_deg: 60.0
+    capsize_roll_deg: 91.3
     nozzle_depth: 0.2

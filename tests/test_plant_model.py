@@ -29,13 +29,14 @@ class StubDisturbance:
 
 
 def energy(plant):
-    """Kinetic (relative to water, M diagonal) + potential (eq. 38) energy [J]."""
+    """Kinetic (relative to water, M diagonal) + potential (eq. 38 heave and pitch, the hull's righting work in roll) energy [J]."""
     c = plant.craft
     md = np.asarray(c.mass_diagonal)
     nu_r = plant.nu.copy()
     ke = 0.5 * np.sum(md * nu_r ** 2, axis=1)
     e = plant.eta
-    pe = 0.5 * (c.heave_stiffness * e[:, 2] ** 2 + c.roll_stiffness * e[:, 3] ** 2 + c.pitch_stiffness * e[:, 4] ** 2)
+    pe = (0.5 * (c.heave_stiffness * e[:, 2] ** 2 + c.pitch_stiffness * e[:, 4] ** 2)
+          + c.righting_curve().energy(e[:, 3]))
     return ke + pe
 
 
@@ -175,7 +176,7 @@ def test_ventilation_kills_thrust():
 
 def test_capsize_latches_and_ends_thrust():
     plant = PlantModel(actuators=ActuatorParameters.ideal())
-    plant.reset(eta=[0, 0, 0, math.radians(70.0), 0, 0])
+    plant.reset(eta=[0, 0, 0, math.radians(100.0), 0, 0])     # past the vanishing angle (test_righting)
     plant.step(0.5, 0.0, DT)
     assert plant.capsized[0]
     plant.run(0.5, 0.0, 5.0, DT)

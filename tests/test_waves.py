@@ -130,13 +130,19 @@ def test_pulse_only_during_first_tenth_of_each_encounter_period():
         tau = waves.update(t, eta, nu)
         if tau[0, 2] != 0.0:
             on_times.append(t)
-            assert tau[0, 2] == pytest.approx(-5000.0)
+            assert tau[0, 2] == pytest.approx(-waves.vertical_force)
         assert waves.encounter_period[0] == pytest.approx(te)
     on = np.array(on_times)
     assert np.all(np.mod(on, te) < 0.1 * te + 1e-9)
     assert len(on) == pytest.approx(4 * 0.1 * te / dt, abs=4)
     assert waves.hits_by_sector[EncounterSector.HEAD][0] == 4
     assert sum(int(v[0]) for v in waves.hits_by_sector.values()) == 4
+
+
+# slope scaling at Hs 1.8 m, T 6 s: max slope k Hs/2, k = omega_0^2 / g; moments m g GM slope
+SLOPE_1_8 = (2.0 * math.pi / 6.0) ** 2 / 9.81 * 1.8 / 2.0
+K0_1_8 = 348.0 * 9.81 * 0.625 * SLOPE_1_8          # [N m], ~215
+M0_1_8 = 348.0 * 9.81 * 3.47 * SLOPE_1_8           # [N m], ~1192
 
 
 def first_pulse(heading, direction=0.0, u=0.0):
@@ -150,37 +156,57 @@ def first_pulse(heading, direction=0.0, u=0.0):
 def test_head_sea_pulse_raises_the_bow():
     tau, waves = first_pulse(heading=math.pi)       # waves travel North, craft heads South
     assert tau[2] < 0.0                              # upward (NED z down)
-    assert tau[4] == pytest.approx(5000.0 * 0.5)     # positive pitch moment: bow up
+    assert tau[4] == pytest.approx(M0_1_8)           # positive pitch moment: bow up
     assert abs(tau[3]) < 1e-9
     assert waves.sector[0] == EncounterSector.HEAD
 
 
 def test_following_sea_pulse_pushes_the_stern_up():
     tau, _ = first_pulse(heading=0.0, u=3.0)
-    assert tau[4] == pytest.approx(-2500.0)          # bow down / stern up
+    assert tau[4] == pytest.approx(-M0_1_8)          # bow down / stern up
     assert abs(tau[3]) < 1e-9
 
 
 def test_starboard_beam_pulse_rolls_to_port():
     # waves travelling West (NED yaw -pi/2); craft heading North: they hit its starboard side
     tau, waves = first_pulse(heading=0.0, direction=-math.pi / 2)
-    assert tau[3] == pytest.approx(-2500.0)          # negative roll moment: roll to port
+    assert tau[3] == pytest.approx(-K0_1_8)          # negative roll moment: roll to port
     assert abs(tau[4]) < 1e-9
     assert waves.sector[0] == EncounterSector.BEAM
     tau, _ = first_pulse(heading=0.0, direction=math.pi / 2)   # port beam: roll to starboard
-    assert tau[3] == pytest.approx(2500.0)
+    assert tau[3] == pytest.approx(K0_1_8)
+
+
+def test_slope_pulse_pushes_as_hard_as_the_irregular_seas_steepest_slope():
+    """The slope-scaled hit's roll moment is the irregular model's moment per radian of slope times
+    a regular wave's maximum slope k Hs/2, and at the beam scenarios' Hs 1.2 m it stays well below
+    the hull's maximum righting moment (348 kg * 9.81 * 0.235 m = 802 N m); the thesis's 5000 N
+    at 0.5 m exceeds it 3 times."""
+    for hs, period in ((1.2, 6.0), (1.2, 8.0), (2.0, 5.0)):
+        pulse = PulseWaves(1, height=hs, period=period, direction=0.0)
+        irregular = IrregularWaves(1, hs, period, 0.0)
+        slope = (2.0 * math.pi / period) ** 2 / 9.81 * hs / 2.0
+        assert pulse.roll_moment == pytest.approx(irregular.roll_stiffness * slope)
+        assert pulse.pitch_moment == pytest.approx(irregular.pitch_stiffness * slope)
+        assert pulse.vertical_force == pytest.approx(pulse.roll_moment / pulse.lever)
+    assert PulseWaves(1, height=1.2, period=6.0, direction=0.0).roll_moment < 0.25 * 802.0
+    thesis = PulseWaves(1, height=1.2, period=6.0, direction=0.0, scaling='constant')
+    assert thesis.roll_moment == pytest.approx(2500.0) and thesis.roll_moment > 3.0 * 802.0
 
 
 def test_pulse_scales_with_wave_height_and_vanishes_on_a_flat_sea():
     eta, nu = craft(heading=math.pi)
     for h, v in ((0.0, 0.0), (0.9, 2500.0), (3.6, 10000.0)):
-        tau = PulseWaves(1, height=h, period=6.0, direction=0.0).update(0.0, eta, nu)
+        tau = PulseWaves(1, height=h, period=6.0, direction=0.0, scaling='height').update(0.0, eta, nu)
         assert -tau[0, 2] == pytest.approx(v)
+    for h in (0.6, 1.2, 2.4):
+        tau = PulseWaves(1, height=h, period=6.0, direction=0.0).update(0.0, eta, nu)
+        assert tau[0, 4] == pytest.approx(M0_1_8 * h / 1.8)
     flat = PulseWaves(1, height=0.0, period=6.0, direction=0.0)
     for t in np.arange(0, 20, 0.1):
         assert not np.any(flat.update(t, eta, nu))
     assert sum(int(v[0]) for v in flat.hits_by_sector.values()) == 0
-    const = PulseWaves(1, height=0.5, period=6.0, direction=0.0, scale_with_height=False)
+    const = PulseWaves(1, height=0.5, period=6.0, direction=0.0, scaling="constant")
     assert const.update(0.0, eta, nu)[0, 2] == pytest.approx(-5000.0)
 
 

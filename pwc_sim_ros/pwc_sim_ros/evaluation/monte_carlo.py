@@ -217,6 +217,8 @@ class BatchPulseWaves(WaveBookkeeping):
         self.period = np.array([s.period for s in singles])
         self.direction = np.array([s.direction for s in singles])
         self.vertical_force = np.array([s.vertical_force for s in singles])
+        self.roll_moment = np.array([s.roll_moment for s in singles])
+        self.pitch_moment = np.array([s.pitch_moment for s in singles])
         self.lever, self.pulse_fraction = s0.lever, s0.pulse_fraction
         self.horizontal_fraction, self.g = s0.horizontal_fraction, s0.g
         self._omega0 = 2.0 * math.pi / self.period
@@ -240,9 +242,10 @@ class BatchPulseWaves(WaveBookkeeping):
         tau = np.zeros((self.n, 6))
         tau[:, 0] = self.horizontal_fraction * v * np.cos(gamma)
         tau[:, 1] = self.horizontal_fraction * v * np.sin(gamma)
+        on = np.where(self.hit, 1.0, 0.0)
         tau[:, 2] = -v
-        tau[:, 3] = v * self.lever * np.sin(gamma)
-        tau[:, 4] = -v * self.lever * np.cos(gamma)
+        tau[:, 3] = on * self.roll_moment * np.sin(gamma)
+        tau[:, 4] = -on * self.pitch_moment * np.cos(gamma)
         return tau
 
     def elevation(self, t: float, north, east) -> np.ndarray:
@@ -560,7 +563,7 @@ def summarize(rows: List[dict], sweep: SweepConfig, extra: Optional[dict] = None
                       f'>= {sweep.held_fraction:g}, not capsized',
         'at_risk': f'max roll > {sweep.risk_roll_deg:g} deg, or any beam-sector wave hit (Hs > '
                    f'{sweep.risk_min_hs:g} m), or capsized',
-        'gap_lost': 'not leash_held', 'capsized': 'roll beyond the plant capsize_roll (thrust ends)'},
+        'gap_lost': 'not leash_held', 'capsized': 'roll beyond the plant capsize_roll, the hull\'s angle of vanishing stability (thrust ends)'},
         'sweep': dataclasses.asdict(sweep), 'all': _rates(rows)}
     s['by_wave_model'] = {m.value: _rates([r for r in rows if r['wave_model'] == m.value])
                           for m in SEA_MODELS}

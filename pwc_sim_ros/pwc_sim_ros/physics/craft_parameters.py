@@ -18,6 +18,9 @@ Deviations from the thesis (see docs/plant.md and docs/deviations.md, '## Plant 
   term proportional to the surge speed (N_r scales with U in Fossen's models).
 * Linear damping added in sway, heave, roll, pitch (quadratic alone decays too
   slowly at small amplitude).
+* Roll restoring: the hull's righting curve m g GZ(phi) (``roll_restoring`` = 'hull',
+  righting.py) instead of eq. 38's linear m g GM_T phi, and capsize at the hull's angle of
+  vanishing stability (91.3 deg).  Pitch stays linear with eq. 44's GM_L (docs/plant.md).
 """
 from __future__ import annotations
 
@@ -64,9 +67,14 @@ class CraftParameters:
     yaw_lever: float = 3.35 / 2.0        # l_psi [m], section 2.6, L/2
     roll_lever: float = 0.0              # l_phi [m], section 2.6 (kept zero)
     pitch_lever: float = 0.0             # l_theta [m], section 2.6 (kept zero)
+    # --- roll restoring (deviation from eq. 38: the hull's righting curve) ---------------
+    roll_restoring: str = 'hull'         # 'hull': K = m g GZ(phi) of the PWC hull (righting.py, hydrostatics.py);
+    #                                      'linear': eq. 38's m g GM_T phi (for comparison only)
     # --- jet ventilation / capsize (not in the thesis) ---------------------------------
     nozzle_depth: float = 0.2            # [m], nozzle depth below still waterline at rest, at body x = -L/2
-    capsize_roll: float = math.radians(60.0)  # [rad], |roll| beyond this latches capsized
+    capsize_roll: float = math.radians(91.3)  # [rad], |roll| beyond this latches capsized: the hull's angle of
+    #                                      vanishing stability (python -m pwc_sim_ros.hydrostatics, vanishing_deg 91.3;
+    #                                      test_righting checks it), past which GZ < 0 turns the craft over
 
     @classmethod
     def calibrated(cls) -> "CraftParameters":
@@ -126,6 +134,16 @@ class CraftParameters:
     def roll_stiffness(self) -> float:
         """rho g Delta GM_T [N m/rad], eq. 38, with rho g Delta = m g (eq. 30)."""
         return self.mass * self.gravity * self.gm_transverse
+
+    def righting_curve(self):
+        """The roll restoring K(phi) [N m] the plant uses (``roll_restoring``): the hull's m g GZ(phi)
+        (righting.RightingCurve) or eq. 38's linear m g GM_T phi (righting.LinearRighting)."""
+        from pwc_sim_ros.physics.righting import LinearRighting, RightingCurve
+        if self.roll_restoring == 'hull':
+            return RightingCurve.hull(self.mass, self.gravity)
+        if self.roll_restoring == 'linear':
+            return LinearRighting(self.roll_stiffness)
+        raise ValueError(f'roll_restoring must be hull or linear, not {self.roll_restoring!r}')
 
     @property
     def pitch_stiffness(self) -> float:

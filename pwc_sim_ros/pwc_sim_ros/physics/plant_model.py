@@ -9,7 +9,9 @@
 * C = C_RB (eq. 27) + C_A (eq. 51, Munk moment omitted and row 6 zeroed, section 5.1).
 * D: surge eq. 53, yaw eq. 54 plus a speed-scaled linear term, Table 3 quadratic plus
   linear in sway/heave/roll/pitch (see hydrodynamics.damping_force, docs/plant.md).
-* g: eq. 38 moments (GM_T 0.625 m, GM_L 3.47 m); the heave restoring force is the
+* g: roll moment m g GZ(phi) from the hull's righting curve (righting.py; deviation from
+  eq. 38's linear GM_T phi, which ``craft.roll_restoring = 'linear'`` restores), pitch
+  eq. 38 (GM_L 3.47 m); the heave restoring force is the
   NED-vertical force rho g A_wp D rotated into body (the force rows of eq. 37, whose
   small-angle limit is eq. 38).  Deviation: eq. 38's body-z heave force is not
   conservative when the craft is pitched at speed (it pumps surge energy into heave).
@@ -20,7 +22,8 @@
   thrust falls with u_r); throttle/nozzle actual states come from actuators.py and are
   held over the step.  Thrust is zero while the nozzle (body x = -L/2, ``nozzle_depth``
   below the still waterline at rest) is out of the water, while ``force_ventilated_until``
-  is in the future, and after capsize (|roll| > ``capsize_roll``, latched).
+  is in the future, and after capsize (|roll| > ``capsize_roll``, latched; by default the
+  hull's angle of vanishing stability, 91.3 deg).
 * Disturbances: objects with ``update(t, eta, nu) -> tau_ext (n, 6)`` body FRD [N, N m],
   called once per step before integration (zero-order hold), and optionally
   ``elevation(t, north, east) -> (n,)`` [m], the water surface height ABOVE still water
@@ -43,8 +46,8 @@ from pwc_sim_ros.physics.integrator import rk4_step, rk4_step_list
 from pwc_sim_ros.physics.jet_thrust import jet_velocity
 
 _SCALAR = SimpleNamespace(sin=math.sin, cos=math.cos, tan=math.tan, sqrt=math.sqrt,
-                          maximum=lambda a, b: a if a > b else b)
-_VECTOR = SimpleNamespace(sin=np.sin, cos=np.cos, tan=np.tan, sqrt=np.sqrt, maximum=np.maximum)
+                          maximum=lambda a, b: a if a > b else b, vector=False)
+_VECTOR = SimpleNamespace(sin=np.sin, cos=np.cos, tan=np.tan, sqrt=np.sqrt, maximum=np.maximum, vector=True)
 
 
 class _Constants:
@@ -69,7 +72,9 @@ class _Constants:
         self.dp1, self.dp2 = c.roll_damping_linear, c.quadratic_damping(c.c_roll)
         self.dq1, self.dq2 = c.pitch_damping_linear, c.quadratic_damping(c.c_pitch)
         self.dr0, self.drU, self.dr2 = c.yaw_damping_linear, c.yaw_damping_per_speed, c.quadratic_damping(c.c_yaw)
-        self.kz, self.kphi, self.ktheta = c.heave_stiffness, c.roll_stiffness, c.pitch_stiffness
+        self.kz, self.ktheta = c.heave_stiffness, c.pitch_stiffness
+        curve = c.righting_curve()
+        self.roll_moment, self.roll_moment_scalar = curve.moment, curve.moment_scalar
         self.l_psi, self.l_phi, self.l_theta = c.yaw_lever, c.roll_lever, c.pitch_lever
         self.k_t = c.jet_thrust_gain
 
@@ -82,6 +87,7 @@ def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
     Returns the list of 12 derivative components.
     """
     _n, _e, d, phi, theta, psi, u, v, w, p, q, r = x
+    k_phi = k.roll_moment(phi) if xp.vector else k.roll_moment_scalar(phi)    # m g GZ(phi)
     cf, sf = xp.cos(phi), xp.sin(phi)
     ct, st = xp.cos(theta), xp.sin(theta)
     cp, sp = xp.cos(psi), xp.sin(psi)
@@ -105,7 +111,7 @@ def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
     f_w = (tau[2] - (k.M2 * p * vr - k.M1 * q * ur)
            - (k.dw1 + k.dw2 * abs(wr)) * wr - kzd * ct * cf)
     f_p = (k.l_phi * thrust + tau[3] - (k.roll_qr * q * r + k.roll_vw * vr * wr)
-           - (k.dp1 + k.dp2 * abs(p)) * p - k.kphi * phi)
+           - (k.dp1 + k.dp2 * abs(p)) * p - k_phi)
     f_q = (k.l_theta * thrust + tau[4] - (k.pitch_pr * p * r + k.pitch_uw * ur * wr)
            - (k.dq1 + k.dq2 * abs(q)) * q - k.ktheta * theta)
     f_r = (k.l_psi * ts + tau[5] - k.yaw_pq * p * q

@@ -22,7 +22,7 @@ from pwc_sim_ros.physics.actuators import ActuatorParameters
 from pwc_sim_ros.physics.craft_parameters import CraftParameters
 from pwc_sim_ros.physics.current_force import CurrentForce
 from pwc_sim_ros.physics.plant_model import PlantModel
-from pwc_sim_ros.physics.waves import IrregularWaves, PulseWaves
+from pwc_sim_ros.physics.waves import IrregularWaves, PulseScaling, PulseWaves
 
 
 class WaveModel(str, Enum):
@@ -56,7 +56,11 @@ PLANT_MODEL_SPECS = (
     ParamSpec('waves.seed', 0, 'random seed of the irregular sea', min=0, max=2 ** 31 - 1, dynamic=False),
     ParamSpec('waves.spreading_s', 10.0, 'cos-2s directional spreading exponent (irregular)', min=0.0,
               max=100.0, dynamic=False),
-    ParamSpec('waves.pulse_force', 5000.0, 'pulse model vertical force at waves.reference_height (thesis 5.4.3)',
+    ParamSpec('waves.pulse_scaling', 'slope', "pulse model hit size: slope (the wave slope's moment, matched to "
+              'the irregular sea), height (waves.pulse_force scaled by Hs/waves.reference_height) or constant '
+              "(the thesis's waves.pulse_force)", choices=tuple(m.value for m in PulseScaling), dynamic=False),
+    ParamSpec('waves.pulse_force', 5000.0, 'pulse model vertical force at waves.reference_height (thesis 5.4.3; '
+              'pulse_scaling height or constant)',
               'N', min=0.0, max=50000.0, dynamic=False),
     ParamSpec('waves.reference_height', 1.8, 'wave height at which the pulse force is waves.pulse_force',
               'm', min=0.1, max=10.0, dynamic=False),
@@ -69,7 +73,8 @@ PLANT_MODEL_SPECS = (
               dynamic=False),
     ParamSpec('steer_rate_deg', 90.0, 'nozzle slew rate', 'deg/s', min=1.0, max=1000.0, dynamic=False),
     ParamSpec('throttle_time_constant', 0.2, 'first-order throttle lag', 's', min=0.0, max=5.0, dynamic=False),
-    ParamSpec('capsize_roll_deg', 60.0, 'roll beyond which the craft is capsized (thrust ends)', 'deg',
+    ParamSpec('capsize_roll_deg', 91.3, 'roll beyond which the craft is capsized (thrust ends); default the '
+              "hull's angle of vanishing stability (python -m pwc_sim_ros.hydrostatics)", 'deg',
               min=10.0, max=180.0, dynamic=False),
     ParamSpec('nozzle_depth', 0.2, 'jet nozzle depth below the still waterline at rest', 'm', min=0.01,
               max=1.0, dynamic=False),
@@ -96,6 +101,7 @@ class SimulatedCraft:
             # wave would strike in the very step the waves (and the published sea state) appear.
             self.waves = PulseWaves(1, values['waves.height'], values['waves.period'], beta_ned,
                                     pulse_force=values['waves.pulse_force'],
+                                    scaling=values['waves.pulse_scaling'],
                                     reference_height=values['waves.reference_height'], initial_phase=0.5)
         elif self.wave_model is WaveModel.IRREGULAR:
             s = values['waves.spreading_s']

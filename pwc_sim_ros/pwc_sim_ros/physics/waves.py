@@ -128,6 +128,13 @@ class _WaveBase(WaveBookkeeping):
         self.direction = float(direction)
 
 
+class PulseScaling(str, enum.Enum):
+    """How PulseWaves sizes a hit (PulseWaves docstring)."""
+    SLOPE = 'slope'
+    HEIGHT = 'height'
+    CONSTANT = 'constant'
+
+
 class PulseWaves(_WaveBase):
     """The thesis's pulse wave model (sec. 3.3, 5.4.3, eq. 71-73, 99 corrected).
 
@@ -138,7 +145,7 @@ class PulseWaves(_WaveBase):
     waves travel relative to the bow, that point is -l (cos gamma, sin gamma)
     and the force (0, 0, -V), so
 
-        Z = -V,   K = V l sin(gamma),   M = -V l cos(gamma).
+        Z = -V,   K = K0 sin(gamma),   M = -M0 cos(gamma)     (K0 = M0 = V l in the thesis).
 
     Head sea (gamma = pi): M = +V l, bow up (theta > 0). Waves arriving on the
     starboard beam (travelling to port, gamma = -pi/2): K = -V l, the craft
@@ -148,12 +155,19 @@ class PulseWaves(_WaveBase):
     - Eq. 99 prints [0, 0, V, V l cos(gamma - pi), V l sin(gamma - pi), 0],
       which puts the head-on moment into roll and gives a downward Z in NED;
       the text (sec. 3.3, Figs. 13-14) is implemented instead, as above.
-    - ``scale_with_height``: V = pulse_force * height / reference_height (so a
-      flat sea gives nothing). The thesis used a constant 5000 N; the default
-      reference height 1.8 m (wave amplitude 0.9 m, the thesis's lower bound
-      of rough water, sec. 4.2.2, where its wave strategies apply) keeps 5000 N
-      for the seas the thesis designed for. ``scale_with_height=False`` gives the
-      thesis's constant V (zero still when height == 0).
+    - ``scaling`` (PulseScaling) sets the size of the hit:
+      * ``slope`` (default): the hit's roll and pitch moments are the moments the sea surface's
+        steepest slope puts on the craft, K0 = m g GM_T k Hs/2 and M0 = m g GM_L k Hs/2
+        (k = omega_0^2 / g, deep water; k Hs/2 = pi Hs / lambda is the maximum slope of a regular
+        wave of height Hs): the same moment per radian of slope as the irregular sea's
+        Froude-Krylov/hydrostatic loads (``long_wave_loads``: -m g GM_T slope), so the two models
+        of the same Hs, T push the craft equally hard. V = K0 / lever (the thesis's lever) is the
+        vertical push. Hs 1.2 m, T 6 s: K0 = 143 N m, V = 286 N (the thesis's 5000 N at 0.5 m,
+        2500 N m, is 3.1 times the hull's maximum righting moment 802 N m: one hit would capsize
+        the craft; docs/plant.md, "Pulse force").
+      * ``height``: V = pulse_force * height / reference_height, K0 = M0 = V lever (the earlier
+        scaling: 5000 N at 1.8 m; no physical argument, kept for comparison);
+      * ``constant``: the thesis's constant V = pulse_force (zero still when height == 0).
     - ``horizontal_fraction`` (default 0, as sec. 5.4.3) adds a horizontal push
       h V in the propagation direction (the "lesser horizontal component" of
       sec. 3.3).
@@ -167,9 +181,10 @@ class PulseWaves(_WaveBase):
 
     def __init__(self, n: int, height: float, period: float, direction: float,
                  pulse_force: float = 5000.0, lever: float = 0.5, pulse_fraction: float = 0.1,
-                 change_threshold: float = 0.01, scale_with_height: bool = True,
+                 change_threshold: float = 0.01, scaling=PulseScaling.SLOPE,
                  reference_height: float = 1.8, horizontal_fraction: float = 0.0,
-                 initial_phase=0.0, g: float = GRAVITY):
+                 initial_phase=0.0, g: float = GRAVITY, mass: float = CRAFT_MASS,
+                 gm_t: float = GM_T, gm_l: float = GM_L):
         super().__init__(n, height, period, direction)
         if period <= 0.0:
             raise ValueError('wave period must be positive')
@@ -177,15 +192,20 @@ class PulseWaves(_WaveBase):
         self.pulse_fraction = float(pulse_fraction)
         self.horizontal_fraction = float(horizontal_fraction)
         self.g = float(g)
-        if self.height <= 0.0:
-            self.vertical_force = 0.0
-        elif scale_with_height:
-            self.vertical_force = float(pulse_force) * self.height / float(reference_height)
-        else:
-            self.vertical_force = float(pulse_force)
-        self._phase = EncounterPhase(self.n, change_threshold, initial_phase)
+        self.scaling = PulseScaling(scaling)
         self._omega0 = wave_frequency(self.period)
         self._k = self._omega0 ** 2 / self.g
+        h = max(self.height, 0.0)
+        if self.scaling is PulseScaling.SLOPE:
+            slope = self._k * h / 2.0                                    # max slope of a regular wave [rad]
+            self.roll_moment = float(mass) * self.g * float(gm_t) * slope    # K0 [N m]
+            self.pitch_moment = float(mass) * self.g * float(gm_l) * slope   # M0 [N m]
+            self.vertical_force = self.roll_moment / self.lever              # V [N]
+        else:
+            v = float(pulse_force) * (h / float(reference_height) if self.scaling is PulseScaling.HEIGHT else 1.0)
+            self.vertical_force = v if h > 0.0 else 0.0
+            self.roll_moment = self.pitch_moment = self.vertical_force * self.lever
+        self._phase = EncounterPhase(self.n, change_threshold, initial_phase)
         self._tau = np.zeros((self.n, 6))
 
     @property
@@ -213,9 +233,10 @@ class PulseWaves(_WaveBase):
         tau = self._tau
         tau[:, 0] = self.horizontal_fraction * v * np.cos(gamma)
         tau[:, 1] = self.horizontal_fraction * v * np.sin(gamma)
+        on = np.where(self.hit, 1.0, 0.0)
         tau[:, 2] = -v
-        tau[:, 3] = v * self.lever * np.sin(gamma)
-        tau[:, 4] = -v * self.lever * np.cos(gamma)
+        tau[:, 3] = on * self.roll_moment * np.sin(gamma)
+        tau[:, 4] = -on * self.pitch_moment * np.cos(gamma)
         return tau.copy()
 
     def _update_one(self, t: float, psi: float, u: float, v_sway: float) -> np.ndarray:
@@ -239,8 +260,8 @@ class PulseWaves(_WaveBase):
             tau[0, 0] = self.horizontal_fraction * f * cg
             tau[0, 1] = self.horizontal_fraction * f * sg
             tau[0, 2] = -f
-            tau[0, 3] = f * self.lever * sg
-            tau[0, 4] = -f * self.lever * cg
+            tau[0, 3] = self.roll_moment * sg
+            tau[0, 4] = -self.pitch_moment * cg
         return tau
 
     def elevation(self, t: float, north, east) -> np.ndarray:
