@@ -18,9 +18,12 @@ import numpy as np
 import pytest
 
 from pwc_sim_ros.evaluation.closed_loop import Event, EventKind, MissionConfig, run_mission
+from pwc_sim_ros.physics.righting import hull_gz_table
 
 GNSS = dict(rate_hz=2.0, noise_sigma=1.5, latency=0.2, seed=1)
-CAPSIZE_DEG = 60.0
+# max roll in rough water: 0.7 of the hull's angle of maximum GZ (32 deg; issue 12), where the
+# righting moment still grows with heel, well clear of the capsize at 91.3 deg
+ROLL_LIMIT_DEG = 0.7 * hull_gz_table()[2]
 
 
 def _rms(a):
@@ -160,8 +163,11 @@ def test_head_sea_throttle_low_during_hits():
             ratios.append(float(tc[hit].max() / tc[between].mean()))
     modes = {md for md, tt in zip(r.mode, t) if tt >= 40.0}
     out = {'encounters': len(ratios), 'worst_ratio': max(ratios), 'mean_ratio': float(np.mean(ratios)),
-           'modes': sorted(modes), 'made_good_mps': float(np.mean(r.craft['u'][sel] * np.cos(r.craft['yaw'][sel])))}
+           'modes': sorted(modes), 'made_good_mps': float(np.mean(r.craft['u'][sel] * np.cos(r.craft['yaw'][sel]))),
+           'max_roll_deg': float(np.degrees(np.max(np.abs(r.craft['roll'][sel])))),
+           'max_pitch_deg': float(np.degrees(np.max(np.abs(r.craft['pitch'][sel])))), 'capsized': r.capsized}
     _show('head_sea', out)
+    assert not r.capsized and out['max_roll_deg'] <= ROLL_LIMIT_DEG
     assert len(ratios) >= 5
     assert max(ratios) <= 0.30
     assert modes == {'head'}
@@ -186,5 +192,5 @@ def test_beam_sea_no_beam_hits_no_capsize_makes_way(period):
            'modes': sorted({md for md, tt in zip(r.mode, t) if tt >= 30.0})}
     _show('beam_sea', out)
     assert beam_hits == 0
-    assert not r.capsized and out['max_roll_deg'] < CAPSIZE_DEG
+    assert not r.capsized and out['max_roll_deg'] <= ROLL_LIMIT_DEG
     assert out['made_good_toward_lead_mps'] > 0.5 and out['east_progress_m'] > 0.0

@@ -1,6 +1,7 @@
 # Issue 4 acceptance: rough beam sea (pulse model, Hs 1.2 m, period 8 s) at 5 m/s, from
-# t = 30 s when the craft is at speed: no wave hit inside the beam sector, max roll below the
-# capsize threshold (60 deg), and the craft still makes way toward the lead.
+# t = 30 s when the craft is at speed: no wave hit inside the beam sector, max roll at most 0.7 of
+# the hull's angle of maximum GZ (0.7 * 32 deg = 22.4 deg; docs/plant.md, "Righting curve"), and the
+# craft still makes way toward the lead.
 name: beam_sea_T8
 description: straight lead East at 5 m/s, pulse waves Hs 1.2 m, T 8 s, travelling North (beam)
 # Truth-fed (sea_state_source: truth): the thesis's pulse model pushes the craft for a tenth of each
@@ -18,6 +19,6 @@ sea:
   waves: {model: pulse, height: 1.2, period: 8.0, direction_deg: 90.0, start_time: 30.0}
 expect:
   waves.hits_by_sector.beam: {max: 0}
-  attitude.max_roll_deg: {max: 60.0}
+  attitude.max_roll_deg: {max: 22.4}
   waves.capsized: {equals: false}
   progress.made_good_toward_lead_rough_mps: {min: 0.5}

@@ -33,6 +33,6 @@ metrics:
 expect:
   gap.min: {min: 20.0}
   distance_to_lead.min: {min: 20.0}
-  attitude.max_roll_deg: {max: 60.0}
+  attitude.max_roll_deg: {max: 22.4}
   waves.capsized: {equals: false}
   waves.hits_by_sector.beam: {max: 0}

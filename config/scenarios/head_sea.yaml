@@ -20,4 +20,5 @@ sea:
 expect:
   commands.throttle_hit_ratio_worst: {max: 0.3}
   commands.encounters: {min: 5}
+  attitude.max_roll_deg: {max: 22.4}
   waves.capsized: {equals: false}

@@ -15,7 +15,7 @@ rough water never runs the craft into the lead; leash_min stays a hard rule):
   between waves: during the hit window (the first ``hit_window`` of each
   encounter period, and the last ``pre_hit_window`` before it, from
   ``sea/wave_phase`` r, r = 0 at a hit) a throttle limit of ``hit_throttle_ratio``
-  times the steady-state throttle of the speed reference is output (published
+  times the steady-state throttle of ``head_sea_speed`` is output (published
   on pwc/ref/throttle_limit). A speed reference alone cannot do this through a
   PI with a 1.7 s surge time constant; a throttle cap can. hit_throttle_ratio
   0.15 (was 0.2): the throttle between waves runs below the steady-state map
@@ -189,8 +189,13 @@ class SeaStrategy:
         return r is not None and (r < p.hit_window or r > 1.0 - p.pre_hit_window)
 
     def _head_refs(self, speed_cap: float, r: Optional[float]):
+        # the hit-window limit is hit_throttle_ratio of the steady-state throttle of the head-sea speed
+        # itself, not of the leash's lower cap: behind a slow lead a cap scaled down with the speed
+        # starved the craft (at a 1.9 m/s lead it made good 1.69 m/s, 12 % short of the way it made at
+        # 3 m/s per unit of speed reference, so leash/status over-promised)
         speed = min(self.params.head_sea_speed, speed_cap)
-        limit = self.params.hit_throttle_ratio * steady_state_throttle(speed) if self._in_hit_window(r) else None
+        limit = (self.params.hit_throttle_ratio * steady_state_throttle(self.params.head_sea_speed)
+                 if self._in_hit_window(r) else None)
         return speed, limit
 
     def beam_turn_to_meet_feasible(self, speed: float, period: float, gamma_line: float) -> bool:

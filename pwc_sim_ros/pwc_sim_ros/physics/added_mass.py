@@ -4,7 +4,7 @@
 next to the plant's current values.  Not yet used by the plant: ``CraftParameters.added_mass`` still
 evaluates eq. 48 with rho = 1.0025 (kg/L taken as kg/m^3), i.e. 1/1000 of physical in every term but
 X_udot = m/20.  Replacing it moves the Table 4-5 fit and every acceptance figure; that is the next step
-(issue #12).  docs/plant.md, "Hydrostatics and added mass (computed, not yet in the plant)", has the
+(issue #12).  docs/plant.md, "Hydrostatics (the righting curve is in the plant) and added mass (computed, not yet in the plant)", has the
 values side by side.
 
 Two-dimensional coefficients (per metre of length, rho in kg/m^3)

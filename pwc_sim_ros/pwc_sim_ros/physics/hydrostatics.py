@@ -1,10 +1,9 @@
 """Hydrostatics of the PWC hull: righting lever GZ(heel) at constant displacement, GM_T and GM_L.
 
 Pure numpy, no rclpy.  ``python -m pwc_sim_ros.hydrostatics`` prints the transverse righting curve
-as one JSON object (docs/contract.md, additions of 2026-12-15).  Not yet used by the plant: the plant
-still restores roll and pitch linearly with the thesis's GM_T and GM_L (eq. 38, 65-66).  Wiring this
-curve into ``plant_model.py`` changes every acceptance figure and is the next step (issue #12); see
-docs/plant.md, "Hydrostatics and added mass (computed, not yet in the plant)".
+as one JSON object (docs/contract.md, additions of 2026-12-15).  The plant restores roll with this
+curve (``righting.py``: K = m g GZ(phi), capsize past the vanishing angle); pitch stays linear with the
+thesis's GM_L (eq. 38, 66); see docs/plant.md, "Righting curve in the plant".
 
 The hull (``pwc_hull``)
 -----------------------
