@@ -48,10 +48,11 @@ def imu_feed(estimator: SeaStateEstimator, s) -> Optional[str]:
 def run_case(model: str, height: float, period: float, gamma_deg: float, duration: float = 120.0,
              speed: float = 5.0, seed: int = 1, course: float = 0.0, imu: Optional[ImuParameters] = None,
              est_params: SeaEstimatorParams = SeaEstimatorParams(), start_time: float = 0.0,
-             record_phase: bool = False) -> dict:
+             record_phase: bool = False, plant: Optional[dict] = None) -> dict:
     """One straight run; returns the final estimate and the truth (and, with record_phase,
-    the published phase at every true hit)."""
+    the published phase at every true hit). ``plant``: plant parameters over the defaults."""
     v = plant_defaults()
+    v.update(plant or {})
     beta = wrap_angle(course + math.radians(gamma_deg))
     v.update({'waves.model': model, 'waves.height': height, 'waves.period': period,
               'waves.direction': beta, 'waves.seed': seed, 'waves.start_time': start_time,
