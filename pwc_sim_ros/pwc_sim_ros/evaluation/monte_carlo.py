@@ -82,7 +82,8 @@ from pwc_sim_ros.evaluation.closed_loop import (_CRAFT_KEYS, SECTORS, CaseAutopi
 from pwc_sim_ros.physics.imu import SimulatedImu
 from pwc_sim_ros.physics.plant_model import PlantModel
 from pwc_sim_ros.physics.plant_setup import CurrentModel, SimulatedCraft, WaveModel
-from pwc_sim_ros.physics.waves import IrregularWaves, PulseWaves, WaveBookkeeping, irregular_sea_update
+from pwc_sim_ros.physics.waves import (IrregularWaves, PulseWaves, WaveBookkeeping, irregular_sea_update,
+                                      pulse_loads)
 
 N_SECTORS = len(EncounterSector)
 HS_BANDS = ((0.0, 0.5), (0.5, 1.0), (1.0, 1.5), (1.5, 2.0), (2.0, 2.5))
@@ -238,15 +239,8 @@ class BatchPulseWaves(WaveBookkeeping):
         r = self._phase.update(t, omega_e)
         self.hit = (r < self.pulse_fraction) & ~self._phase.frozen & self._active
         self._count(np.where(self._active, self._phase.new_hits, 0))
-        v = np.where(self.hit, self.vertical_force, 0.0)
-        tau = np.zeros((self.n, 6))
-        tau[:, 0] = self.horizontal_fraction * v * np.cos(gamma)
-        tau[:, 1] = self.horizontal_fraction * v * np.sin(gamma)
-        on = np.where(self.hit, 1.0, 0.0)
-        tau[:, 2] = -v
-        tau[:, 3] = on * self.roll_moment * np.sin(gamma)
-        tau[:, 4] = -on * self.pitch_moment * np.cos(gamma)
-        return tau
+        return pulse_loads(self.hit, gamma, self.vertical_force, self.roll_moment, self.pitch_moment,
+                           self.horizontal_fraction)
 
     def elevation(self, t: float, north, east) -> np.ndarray:
         """PulseWaves.elevation per craft: a sinusoid of amplitude height/2 along its direction (eq. 69)."""

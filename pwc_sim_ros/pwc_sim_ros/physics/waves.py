@@ -128,6 +128,21 @@ class _WaveBase(WaveBookkeeping):
         self.direction = float(direction)
 
 
+def pulse_loads(hit, gamma, vertical_force, roll_moment, pitch_moment, horizontal_fraction) -> np.ndarray:
+    """Body loads (n, 6) [N, N m] of a pulse hit (PulseWaves docstring): Z = -V, K = K0 sin(gamma),
+    M = -M0 cos(gamma), and h V along the propagation direction, where ``hit`` (n,) is True; zero elsewhere.
+    ``vertical_force``, ``roll_moment``, ``pitch_moment``: scalars or (n,) [N, N m, N m]."""
+    on = np.where(hit, 1.0, 0.0)
+    v = on * vertical_force
+    tau = np.zeros((len(on), 6))
+    tau[:, 0] = horizontal_fraction * v * np.cos(gamma)
+    tau[:, 1] = horizontal_fraction * v * np.sin(gamma)
+    tau[:, 2] = -v
+    tau[:, 3] = on * roll_moment * np.sin(gamma)
+    tau[:, 4] = -on * pitch_moment * np.cos(gamma)
+    return tau
+
+
 class PulseScaling(str, enum.Enum):
     """How PulseWaves sizes a hit (PulseWaves docstring)."""
     SLOPE = 'slope'
@@ -206,7 +221,6 @@ class PulseWaves(_WaveBase):
             self.vertical_force = v if h > 0.0 else 0.0
             self.roll_moment = self.pitch_moment = self.vertical_force * self.lever
         self._phase = EncounterPhase(self.n, change_threshold, initial_phase)
-        self._tau = np.zeros((self.n, 6))
 
     @property
     def phase(self) -> np.ndarray:
@@ -229,15 +243,8 @@ class PulseWaves(_WaveBase):
         r = self._phase.update(t, omega_e)
         self.hit = (r < self.pulse_fraction) & ~self._phase.frozen & (self.vertical_force > 0.0)
         self._count(np.where(self.vertical_force > 0.0, self._phase.new_hits, 0))
-        v = np.where(self.hit, self.vertical_force, 0.0)
-        tau = self._tau
-        tau[:, 0] = self.horizontal_fraction * v * np.cos(gamma)
-        tau[:, 1] = self.horizontal_fraction * v * np.sin(gamma)
-        on = np.where(self.hit, 1.0, 0.0)
-        tau[:, 2] = -v
-        tau[:, 3] = on * self.roll_moment * np.sin(gamma)
-        tau[:, 4] = -on * self.pitch_moment * np.cos(gamma)
-        return tau.copy()
+        return pulse_loads(self.hit, gamma, self.vertical_force, self.roll_moment, self.pitch_moment,
+                           self.horizontal_fraction)
 
     def _update_one(self, t: float, psi: float, u: float, v_sway: float) -> np.ndarray:
         """update() for one craft in plain floats (the plant's n = 1 step costs ~40 us; the
