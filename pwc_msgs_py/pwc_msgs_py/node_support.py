@@ -348,12 +348,20 @@ class LockstepParticipant:
     that needs /clock at times no timer of its own gives (the scenario runner's
     events); hold: a callable (ns -> bool), True holds the world at that time.
     on_tick(ns): called in the /clock callback after the held messages (the
-    runner publishes its events there).
+    runner publishes its events there). ready: a callable (ns -> bool) for a node
+    that does a tick's work outside its executor (the MAVLink bridge's I/O thread):
+    the acknowledgement of ns waits until it returns True, and the node calls
+    poke() once it would.
+
+    A node gives these to run_node through a method lockstep_hooks() returning
+    them as a dict (keyword arguments of this class); run_node stores the
+    participant as node._lockstep.
     """
 
     def __init__(self, node, next_wakeup: Optional[Callable[[int], Optional[int]]] = None,
                  hold: Optional[Callable[[int], bool]] = None,
-                 on_tick: Optional[Callable[[int], None]] = None):
+                 on_tick: Optional[Callable[[int], None]] = None,
+                 ready: Optional[Callable[[int], bool]] = None):
         from sensor_msgs.msg import TimeReference
         from .topics import CLOCK
         self.node = node
@@ -361,6 +369,7 @@ class LockstepParticipant:
         self._next_wakeup = next_wakeup
         self._hold = hold
         self._on_tick = on_tick
+        self._ready = ready
         self._msg_type = TimeReference
         self.pub = node.create_publisher(TimeReference, LOCKSTEP_ACK_TOPIC, lockstep_ack_qos())
         self.guard = node.create_guard_condition(self._ack)
@@ -459,8 +468,14 @@ class LockstepParticipant:
             best = cand if best is None else min(best, cand)
         return best
 
+    def poke(self) -> None:
+        """Ask for the acknowledgement again (any thread): the node's ready() has become True."""
+        self.guard.trigger()
+
     def _ack(self):
         now_ns = self.clock_ns
+        if self._ready is not None and not self._ready(now_ns):
+            return                   # the node pokes once its tick's work is done
         nxt = self._timers_next_ns(now_ns)
         if nxt is not None and nxt <= now_ns and self.deferred < 100:
             self.deferred += 1       # a timer due at now has not fired yet: ack after it
@@ -500,7 +515,8 @@ def run_node(factory: Callable[[], object], args=None) -> None:
     try:
         node = factory()
         if lockstep_requested(node):
-            node._lockstep = LockstepParticipant(node)
+            hooks = getattr(node, 'lockstep_hooks', None)
+            node._lockstep = LockstepParticipant(node, **(hooks() if hooks is not None else {}))
         rclpy.spin(node)
     except CrossParameterError as e:
         print(f"{exe}: invalid parameters {', '.join(repr(n) for n in e.names)}: {e}", file=sys.stderr)

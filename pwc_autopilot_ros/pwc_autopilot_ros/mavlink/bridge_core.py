@@ -27,6 +27,16 @@ holds until fresh commands, telemetry and a vehicle HEARTBEAT arrive. Only
 what concerns the local socket stays on the steady wall clock:
 reconnect_period, the "poke" of a silent peer, the signing timestamp (wall
 time by the MAVLink spec) and its saving.
+
+Lockstep (docs/lockstep.md, `lockstep=True`): the thread's clock is the last
+/clock tick the node put in the inbox (`('tick', ns)`, after the commands
+delivered at that tick). It does a tick's work only then: it takes the inbox,
+reads every datagram waiting on the socket (the simulated craft sent its
+telemetry of the tick before publishing the tick), publishes pwc/odom stamped
+with the tick, runs the command cycle (the RC override from the commands the
+controllers published at the previous tick) and then calls on_tick_done(ns),
+after which the node acknowledges the tick. next_wakeup_ns() is the next command
+time, so the clock master gives the bridge a tick at every command.
 """
 from __future__ import annotations
 
@@ -195,10 +205,15 @@ class LinkThread(threading.Thread):
 
     def __init__(self, p: Dict[str, object], publish_state: Callable, publish_fix: Callable, log,
                  clock: Callable[[], float] = time.monotonic, sim_time: bool = False,
-                 publish_imu: Optional[Callable] = None):
+                 publish_imu: Optional[Callable] = None, lockstep: bool = False,
+                 on_tick_done: Optional[Callable[[int], None]] = None):
         super().__init__(name='mavlink_io', daemon=True)
         self.p = p
-        self.clock = clock
+        self.lockstep = bool(lockstep)
+        self.on_tick_done = on_tick_done
+        self.tick_ns = 0                # lockstep: the tick being (or last) processed [ns of simulated time]
+        self.tick_done_ns = -1          # lockstep: the last tick whose work is done
+        self.clock = self._tick_clock if self.lockstep else clock
         # longest wait for bytes (wall s): short under simulated time, where a wait computed in
         # simulated seconds would be too long in wall seconds at a real-time factor above 1
         self.max_wait = 0.002 if sim_time else 0.02
@@ -272,6 +287,17 @@ class LinkThread(threading.Thread):
     # -- API for the node (any thread) -------------------------------------------------
     def put(self, item) -> None:
         self.inbox.put(item)
+
+    def _tick_clock(self) -> float:
+        return self.tick_ns * 1e-9
+
+    def tick_done(self, ns: int) -> bool:
+        """Lockstep: True once the work of the tick at ns [simulated ns] is done (any thread)."""
+        return self.tick_done_ns >= ns
+
+    def next_wakeup_ns(self, now_ns: int) -> Optional[int]:
+        """Lockstep: the next simulated time [ns] the thread needs a tick for (its next command)."""
+        return int(round(self._next_cmd * 1e9))
 
     def stop(self, timeout: float = 3.0) -> None:
         self._stop.set()
@@ -387,6 +413,9 @@ class LinkThread(threading.Thread):
         return now
 
     def run(self) -> None:
+        if self.lockstep:
+            self._run_lockstep()
+            return
         period = 1.0 / self.p['rate_hz']
         while not self._stop.is_set():
             try:
@@ -413,6 +442,40 @@ class LinkThread(threading.Thread):
                 time.sleep(0.01)
         self._shutdown()
 
+    def _run_lockstep(self) -> None:
+        """The loop in lockstep (module docstring): a tick's work when the node hands it a tick."""
+        period = 1.0 / self.p['rate_hz']
+        while not self._stop.is_set():
+            try:
+                try:
+                    item = self.inbox.get(timeout=0.1)
+                except queue.Empty:
+                    continue
+                tick = self._drain_inbox(self._now(), first=item)
+                if tick is None:
+                    continue
+                steady = time.monotonic()
+                if self.conn is None and steady >= self._next_open:
+                    self._open(steady)
+                now = self._now()
+                while self.conn is not None:
+                    data = self._read(0.0)
+                    if not data:
+                        break
+                    self._on_bytes(data, now)
+                self._periodic(now, period)
+            except (OSError, ConnectionError) as e:
+                self._close(f'{type(e).__name__}: {e}')
+            except Exception as e:  # never let the I/O thread die
+                self.counters['loop_errors'] += 1
+                if self.counters['loop_errors'] <= 5:
+                    self.log.error(f'I/O loop error: {type(e).__name__}: {e}')
+            else:
+                self.tick_done_ns = tick
+                if self.on_tick_done is not None:
+                    self.on_tick_done(tick)
+        self._shutdown()
+
     def _shutdown(self) -> None:
         # Leave the craft with a real neutral / zero command, if we were driving it.
         try:
@@ -424,14 +487,23 @@ class LinkThread(threading.Thread):
         self._save_timestamp()
         self._drop_connection()
 
-    def _drain_inbox(self, now: float) -> None:
+    def _drain_inbox(self, now: float, first=None) -> Optional[int]:
+        """Handle first (an item already taken) and every item waiting; the last lockstep tick among
+        them [ns], or None."""
+        tick = None
         while True:
-            try:
-                item = self.inbox.get_nowait()
-            except queue.Empty:
-                return
+            if first is not None:
+                item, first = first, None
+            else:
+                try:
+                    item = self.inbox.get_nowait()
+                except queue.Empty:
+                    return tick
             kind = item[0]
-            if kind == 'throttle':
+            if kind == 'tick':
+                self.tick_ns = tick = int(item[1])
+                now = self._now()
+            elif kind == 'throttle':
                 self.sup.on_throttle(item[1], item[2])
             elif kind == 'steer':
                 self.sup.on_steer(item[1], item[2])
@@ -708,6 +780,8 @@ class LinkThread(threading.Thread):
             self._next_cmd += period
             if self._next_cmd < now:
                 self._next_cmd = now + period
+            if self.lockstep:     # on the nanosecond grid of /clock, so that a tick at it is >= it
+                self._next_cmd = round(self._next_cmd * 1e9) * 1e-9
             self._command_cycle(now)
         # our heartbeat, 1 Hz (node clock), only while engaged and healthy
         steady = time.monotonic()

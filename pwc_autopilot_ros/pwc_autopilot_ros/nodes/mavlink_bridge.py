@@ -18,6 +18,12 @@ thread; their callbacks are synchronous and wait on a threading.Event that the
 I/O thread sets. The node itself keeps rclpy's single-threaded executor, so its
 topics, timers and diagnostics run while a call waits, at no extra cost per
 message (a MultiThreadedExecutor doubled the node's CPU time).
+
+Lockstep (docs/lockstep.md: PWC_LOCKSTEP=1 and use_sim_time): the I/O thread runs
+in its lockstep mode (bridge_core docstring). The node's lockstep hooks put each
+/clock tick in the inbox after the commands delivered at it, hold the
+acknowledgement until the thread has done the tick's work (telemetry in, pwc/odom
+out, the RC override sent) and ask for a tick at every command time.
 """
 from __future__ import annotations
 
@@ -40,8 +46,8 @@ from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from pwc_msgs_py import topics  # noqa: E402
 from pwc_msgs_py.messages import navsatfix, odometry, stamp_from_seconds  # noqa: E402
-from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, now_seconds,  # noqa: E402
-                                      node_main, subscribe_estop)
+from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, lockstep_requested,  # noqa: E402
+                                      node_main, now_seconds, subscribe_estop)
 from pwc_msgs_py.params import ParameterError  # noqa: E402
 from pwc_msgs_py.qos import publisher_qos, subscription_qos  # noqa: E402
 
@@ -76,12 +82,15 @@ class MavlinkBridgeNode(Node):
         # else the steady clock (bridge_core docstring).
         sim_time = bool(self.get_parameter('use_sim_time').value)
         self._io_clock = (lambda: now_seconds(self)) if sim_time else time.monotonic
+        self.lockstep = lockstep_requested(self)
         try:
             self.io = LinkThread(p, self._publish_state, self._publish_fix, self.get_logger(),
-                                 clock=self._io_clock, sim_time=sim_time, publish_imu=self._publish_imu)
+                                 clock=self._io_clock, sim_time=sim_time, publish_imu=self._publish_imu,
+                                 lockstep=self.lockstep, on_tick_done=self._on_tick_done)
         except SigningKeyError as e:
             raise ParameterError('signing_key_file', str(e)) from None
-        self.io.ros_clock = lambda: now_seconds(self)
+        # pwc/odom, pwc/fix, pwc/imu stamped with the node clock (in lockstep: the tick being processed)
+        self.io.ros_clock = self.io.clock if self.lockstep else (lambda: now_seconds(self))
         self.create_subscription(Float64, topics.CMD_THROTTLE, self._on_throttle,
                                  subscription_qos(topics.CMD_THROTTLE))
         self.create_subscription(Float64, topics.CMD_STEER, self._on_steer,
@@ -128,6 +137,16 @@ class MavlinkBridgeNode(Node):
             except Exception:
                 if self._srv_stop.is_set() or not self.context.ok():
                     return
+
+    # -- lockstep (run_node attaches the participant with these) --------------------------
+    def lockstep_hooks(self):
+        return {'on_tick': lambda ns: self.io.put(('tick', ns)), 'ready': self.io.tick_done,
+                'next_wakeup': self.io.next_wakeup_ns}
+
+    def _on_tick_done(self, ns: int) -> None:   # I/O thread
+        participant = getattr(self, '_lockstep', None)
+        if participant is not None:
+            participant.poke()
 
     # -- inputs ------------------------------------------------------------------------
     def _on_throttle(self, msg):

@@ -10,9 +10,10 @@ What happens (`run_mission`):
    same thing `ros2 run` starts; every node but the plant uses simulated time.
    The plant (with --via-mavlink: the simulated MAVLink craft) starts last,
    once the other nodes are in the graph, and then publishes /clock.
-   Lockstep (docs/lockstep.md, every run but --via-mavlink): the nodes get
-   PWC_LOCKSTEP=1, the plant gets lockstep on and the list of participants
-   (every other node and this runner, which publishes the events at their
+   Lockstep (docs/lockstep.md, every run but --free-running): the nodes get
+   PWC_LOCKSTEP=1, the plant (or the simulated MAVLink craft) gets lockstep on
+   and the list of participants (every other node, the MAVLink bridge among
+   them, and this runner, which publishes the events at their
    simulated times and holds the world at the scenario's duration); the
    real-time factor is then a ceiling. Free-running otherwise: /clock at the
    real-time factor.
@@ -191,8 +192,8 @@ def run_mission(sc: Scenario, out_dir, real_time_factor: Optional[float] = None,
     if missing:
         raise RuntimeError(f'node(s) not available in this tree: {", ".join(missing)} '
                            f'(run with --nodes to choose a subset)')
-    # The simulated MAVLink craft is no lockstep clock master (docs/lockstep.md): via MAVLink the run is free.
-    lockstep = (not via_mavlink) if lockstep is None else (bool(lockstep) and not via_mavlink)
+    # Either simulator is the lockstep clock master (docs/lockstep.md); via MAVLink the bridge takes part.
+    lockstep = True if lockstep is None else bool(lockstep)
     domain = free_domain()
     env = ros_env(domain, str(out / 'log'))
     recorder_name = f'scenario_recorder_{os.getpid()}'

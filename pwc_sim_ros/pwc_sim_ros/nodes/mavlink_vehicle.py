@@ -17,6 +17,14 @@ time_boot_ms it reports are all in simulated seconds, so the chain behaves
 the same at any real-time factor (at factor 1 without /clock, simulated time
 is wall time since start, as before).
 
+With publish_clock and lockstep (docs/lockstep.md, "The simulated MAVLink craft") the
+node is the clock master instead: there is no I/O thread; once every participant
+(the MAVLink bridge among them) has acknowledged the last tick, the executor takes
+every byte waiting on the MAVLink socket (the RC override the bridge sent before
+its acknowledgement), steps the plant to the next tick, sends the telemetry due
+there (the state at the tick) and only then publishes the tick on /clock.
+Free-running real time (the I/O thread) stays the default.
+
 ROS side (for tests and tools; the craft itself is only reachable over MAVLink):
 - `sim/truth/odom` (nav_msgs/Odometry): the plant's own state, ENU/FLU, stamped
   with this node's clock at the moment it was sampled.
@@ -58,9 +66,10 @@ from pwc_msgs_py.qos import data_publisher_qos, volatile_reliable_qos  # noqa: E
 
 from pwc_sim_ros.physics.plant_setup import PLANT_MODEL_SPECS, SimulatedCraft  # noqa: E402
 from pwc_sim_ros.world.mavlink_vehicle import SimulatedRover  # noqa: E402
-from pwc_sim_ros.world.sim_time import SIM_TIME_SPECS, ClockPublisher, SeaTruthPublisher, SimulatedTime  # noqa: E402
-from pwc_sim_ros.world.vehicle_link import (VEHICLE_SPECS, VehicleLoop, open_connection,  # noqa: E402
-                                            read_connection, vehicle_setup)
+from pwc_sim_ros.world.sim_time import (LOCKSTEP_SPECS, SIM_TIME_SPECS, ClockPublisher, LockstepMaster,  # noqa: E402
+                                        SeaTruthPublisher, SimulatedTime)
+from pwc_sim_ros.world.vehicle_link import (VEHICLE_SPECS, VehicleLoop, drain_connection,  # noqa: E402
+                                            open_connection, read_connection, vehicle_setup)
 
 TRUTH_ODOM = 'sim/truth/odom'
 RC_IN = 'sim/mavlink/rc_in'
@@ -69,7 +78,7 @@ MUTE = 'sim/mavlink/mute'
 REBOOT = 'sim/mavlink/reboot'
 RC_PILOT = 'sim/mavlink/rc_pilot'
 
-PARAMS = datum_specs() + PLANT_MODEL_SPECS + SIM_TIME_SPECS + VEHICLE_SPECS
+PARAMS = datum_specs() + PLANT_MODEL_SPECS + SIM_TIME_SPECS + VEHICLE_SPECS + LOCKSTEP_SPECS
 
 
 class MavlinkVehicleNode(Node):
@@ -89,7 +98,15 @@ class MavlinkVehicleNode(Node):
                                       wait_timeout=p['clock_wait_timeout'])
         self.lock = threading.Lock()
         self.diag = DiagnosticsPublisher(self)
-        self.clock_pub = ClockPublisher(self, p['clock_rate'], self.craft.dt) if self.publish_clock else None
+        self.lockstep = None
+        if self.publish_clock and p['lockstep']:
+            self.lockstep = LockstepMaster(self, p['lockstep_participants'], p['lockstep_timeout'],
+                                           p['lockstep_max_period'], self._lockstep_advance)
+        self.clock_pub = (ClockPublisher(self, p['clock_rate'], self.craft.dt)
+                          if self.publish_clock and self.lockstep is None else None)
+        self.dt_ns = int(round(self.craft.dt * 1e9))
+        self._advancing = False
+        self._held_reported = False
         self.sea = SeaTruthPublisher(self, self.craft, p)
         self.loop = VehicleLoop(self.craft, self.vehicle, self.sim_time, 1.0 / p['sea_truth_rate'],
                                 self.sea.publish_sea_state, self.sea.publish_state_truth,
@@ -109,10 +126,17 @@ class MavlinkVehicleNode(Node):
         self.create_timer(1.0, self._update_diag)
         self._stop = threading.Event()
         self.conn = None
-        self._thread = threading.Thread(target=self._run, name='mavlink_vehicle_io', daemon=True)
-        self._thread.start()
+        self._thread = None
+        if self.lockstep is not None:
+            # the clock master's rounds run in the executor: this steady timer (the real-time-factor
+            # ceiling, resends, late participants) and the last acknowledgement's callback
+            self.create_timer(p['io_period'], self._lockstep_advance, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        else:
+            self._thread = threading.Thread(target=self._run, name='mavlink_vehicle_io', daemon=True)
+            self._thread.start()
         self.get_logger().info(f'mavlink_vehicle on {p["url"]}, signing {"on" if key else "off"}, '
-                               f'real-time factor {self.rtf}, clock {"on" if self.publish_clock else "off"}')
+                               f'real-time factor {self.rtf}, clock '
+                               f'{"lockstep" if self.lockstep else "on" if self.publish_clock else "off"}')
 
     # -- ROS side ----------------------------------------------------------------------
     def _on_mute(self, msg):
@@ -163,7 +187,90 @@ class MavlinkVehicleNode(Node):
         self.diag.counters.update(counters)
         self.diag.values.update(values)
         self.diag.counters['sim_time_slips'] = slips
+        if self.lockstep is not None:
+            self.diag.set('lockstep_rounds', self.lockstep.rounds)
         self.diag.status(self.diag.OK, 'simulating')
+
+    # -- lockstep clock master (executor thread) -------------------------------------------
+    def _lockstep_advance(self):
+        """Once the last tick is acknowledged: the bridge's bytes in, step to the next tick, telemetry out,
+        the tick on /clock (docs/lockstep.md)."""
+        if self._advancing:
+            return
+        self._advancing = True
+        try:
+            self._lockstep_round()
+        except Exception as e:
+            self.get_logger().warning(f'vehicle I/O: {type(e).__name__}: {e}')
+            self._close()
+        finally:
+            self._advancing = False
+
+    def _lockstep_round(self):
+        st, m = self.sim_time, self.lockstep
+        if self.conn is None:
+            self.conn = open_connection(self.params)
+        wall = time.monotonic()
+        held = st.waiting
+        target = st.target(wall, m.subscription_count, sim_now=self.craft.time)
+        if target is None:
+            return
+        if held and st.started_without_subscribers:
+            self.get_logger().warning('clock_wait_subscribers not reached; starting simulated time anyway')
+        if m.tick_ns is None:
+            self._exchange(0.0)
+            m.send(0, wall)
+            self.diag.set('lockstep_state', 'running')
+            return
+        for name in m.check(wall):
+            key = name.strip('/').replace('/', '_')
+            self.diag.count('lockstep_late')
+            self.diag.count(f'lockstep_late_{key}')
+            self.get_logger().warning(f'lockstep: {name} did not acknowledge t = {m.tick_ns * 1e-9:.3f} s '
+                                      f'within {m.timeout:g} s (wall); going on without it')
+        if not m.complete():
+            return
+        nxt = m.next_ns()
+        if nxt is None:
+            if not self._held_reported:
+                self._held_reported = True
+                self.diag.set('lockstep_state', 'held')
+                self.diag.set('lockstep_rounds', m.rounds)
+                self._update_diag()
+                self.diag.publish()
+            return
+        steps = -(-nxt // self.dt_ns)
+        if steps * self.craft.dt > target + 1e-9:
+            return          # the real-time-factor ceiling: the steady timer comes back
+        self._held_reported = False
+        self.diag.set('lockstep_state', 'running')
+        self._exchange(steps * self.dt_ns * 1e-9)
+        m.send(steps * self.dt_ns, time.monotonic())
+
+    def _exchange(self, target: float) -> None:
+        """The bytes waiting on the socket to the flight controller, the plant to target [s], the telemetry out."""
+        data = drain_connection(self.conn)
+        with self.lock:
+            out = self.loop.step_to(target, data)
+            new = self.loop.new_controls()
+        if out:
+            self.conn.write(out)
+        self._publish_controls(new)
+
+    def _publish_controls(self, new) -> None:
+        for _t, kind, s, th in new:
+            try:
+                self.pub_rc.publish(Int32MultiArray(data=[0 if kind == 'rc_override' else 1, s, th]))
+            except Exception:
+                pass
+
+    def _close(self) -> None:
+        try:
+            if self.conn is not None:
+                self.conn.close()
+        except Exception:
+            pass
+        self.conn = None
 
     # -- I/O thread --------------------------------------------------------------------
     def _run(self):
@@ -178,29 +285,19 @@ class MavlinkVehicleNode(Node):
                     new = self.loop.new_controls()
                 if out:
                     self.conn.write(out)
-                for _t, kind, s, th in new:
-                    try:
-                        self.pub_rc.publish(Int32MultiArray(data=[0 if kind == 'rc_override' else 1, s, th]))
-                    except Exception:
-                        pass
+                self._publish_controls(new)
             except Exception as e:
                 self.get_logger().warning(f'vehicle I/O: {type(e).__name__}: {e}')
-                try:
-                    if self.conn is not None:
-                        self.conn.close()
-                except Exception:
-                    pass
-                self.conn = None
+                self._close()
                 time.sleep(0.2)
-        if self.conn is not None:
-            try:
-                self.conn.close()
-            except Exception:
-                pass
+        self._close()
 
     def on_shutdown(self):
         self._stop.set()
-        self._thread.join(2.0)
+        if self._thread is not None:
+            self._thread.join(2.0)
+        else:
+            self._close()
 
 
 main = node_main(MavlinkVehicleNode)

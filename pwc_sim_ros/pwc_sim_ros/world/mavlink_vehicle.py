@@ -74,6 +74,9 @@ DEFAULT_INTERVALS = {                      # s; inf = not sent until requested
     mavlink2.MAVLINK_MSG_ID_SCALED_IMU: math.inf,
 }
 GRAVITY_MSS = 9.80665      # m/s^2, ArduPilot's GRAVITY_MSS
+#: s: a message is due at its send time less this (the send times add up intervals in floating point, so
+#: 0.02 s steps reach 0.06000000000000001 where a lockstep tick is at 0.06; 1 ns is the resolution of /clock)
+SEND_TIME_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -535,7 +538,7 @@ class SimulatedRover:
 
     def _telemetry(self, now: float) -> None:
         for mid, interval in self.intervals.items():
-            if not math.isfinite(interval) or now < self._next_send[mid]:
+            if not math.isfinite(interval) or now + SEND_TIME_TOLERANCE < self._next_send[mid]:
                 continue
             nxt = self._next_send[mid] + interval
             self._next_send[mid] = nxt if nxt > now else now + interval

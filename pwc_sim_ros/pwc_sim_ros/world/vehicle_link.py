@@ -1,6 +1,7 @@
 """The simulated craft behind its MAVLink endpoint, as the node `mavlink_vehicle` runs it:
 the flight controller's parameters (VEHICLE_SPECS, vehicle_setup), the pymavlink connection
-(open_connection, read_connection) and one step of the I/O thread (VehicleLoop).
+(open_connection, read_connection, drain_connection) and one step of the I/O thread, or in
+lockstep one tick of the clock master (VehicleLoop).
 
 No rclpy: the node hands VehicleLoop its publishers as callbacks. Times: the flight
 controller's clock is simulated time [s]; the wall clock is time.monotonic() [s].
@@ -171,6 +172,21 @@ def read_connection(conn, timeout: float) -> bytes:
     return data if isinstance(data, (bytes, bytearray)) else b''
 
 
+#: most reads of one drain_connection (a datagram each on UDP): far more than a tick brings
+DRAIN_MAX_READS = 1000
+
+
+def drain_connection(conn) -> bytes:
+    """Every byte waiting on a pymavlink connection now, without waiting (lockstep: what the
+    bridge sent before it acknowledged the last tick)."""
+    out = bytearray()
+    for _ in range(DRAIN_MAX_READS):
+        data = read_connection(conn, 0.0)
+        if not data:
+            break
+        out.extend(data)
+    return bytes(out)
+
 
 class VehicleLoop:
     """One step of the I/O thread: the bytes received go to the flight controller, the plant
@@ -218,6 +234,26 @@ class VehicleLoop:
         if craft.waves_active and not was_active:
             self.on_sea_state()   # waves.start_time reached: the sea turns rough now
         if t + 0.5 * dt >= self._next_sea_truth:
+            self._next_sea_truth = t + self.sea_period
+            self.on_state_truth()
+        if self.on_time is not None:
+            self.on_time(t)
+        return out
+
+    def step_to(self, target: float, data: bytes) -> bytes:
+        """Lockstep (docs/lockstep.md): data (what the bridge sent up to the last tick) reaches the flight
+        controller at the last tick's time, the plant steps to target [s of simulated time] with the
+        actuators that gives, and the telemetry due at target (the state at target) is returned."""
+        craft = self.craft
+        if data:
+            self.vehicle.receive(data, self.vehicle_now)
+        self.vehicle_now = max(self.vehicle_now, float(target))
+        was_active = craft.waves_active
+        out = self.vehicle.update(self.vehicle_now, self.vehicle_now)
+        t = craft.time
+        if craft.waves_active and not was_active:
+            self.on_sea_state()
+        if t + 0.5 * craft.dt >= self._next_sea_truth:
             self._next_sea_truth = t + self.sea_period
             self.on_state_truth()
         if self.on_time is not None:
