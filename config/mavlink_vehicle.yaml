@@ -118,5 +118,13 @@
     truth_rate: 20.0
     # rate of pwc/jet_ventilated and sea/wave_phase, simulated time (the plant's publish_rate) [Hz] range [1.0, 200.0]
     sea_truth_rate: 50.0
-    # longest wait of the I/O thread for incoming bytes between plant steps [s (wall)] range [0.001, 0.05]
+    # longest wait of the I/O thread for incoming bytes between plant steps (in lockstep: the period of the steady timer that checks the real-time-factor ceiling and late participants) [s (wall)] range [0.001, 0.05]
     io_period: 0.005
+    # lockstep simulated time (docs/lockstep.md): /clock advances only when every node of lockstep_participants has acknowledged the previous tick; real_time_factor is then a ceiling. Off: free-running real time (hardware, ros2 run by hand)
+    lockstep: false
+    # fully qualified names of the nodes that acknowledge each tick (the scenario runner fills it in)
+    lockstep_participants: []
+    # a participant that has not acknowledged a tick within this long is reported late (diagnostics lockstep_late_<node>, metrics) and the tick ends without it [s (wall)] range [0.1, 600.0]
+    lockstep_timeout: 10.0
+    # longest simulated step between two /clock ticks when no participant asks for an earlier one [s] range [0.001, 10.0]
+    lockstep_max_period: 0.1

@@ -1,34 +1,24 @@
 """The full MAVLink chain follows a lead boat as well as the direct plant does (issue 5, first "Done when").
 
 One short scenario (a straight lead at 5 m/s with 1.5 m GNSS noise at 2 Hz, 65 s simulated)
-runs twice through the scenario runner, as a user would run it. The simulated MAVLink craft
-is no lockstep clock master (docs/lockstep.md), so the MAVLink run is free-running; the
-direct run is too (`--free-running`), at the same real-time factor 1, so that the two chains
-are compared under the same timing (a lockstep direct run is better than any free-running
-chain on a loaded machine: gap RMS 0.36 m against 0.74 m via MAVLink, measured). Factor 1
-leaves a loaded machine room to keep up; this is the one DDS test whose figures still
-depend on the load:
+runs twice through the scenario runner, as a user would run it, both in lockstep
+(docs/lockstep.md; via MAVLink the simulated MAVLink craft is the clock master and the
+bridge a participant), so that neither figure depends on the machine's load:
 
 - direct: lead_boat -> lead_ingest -> reference_generator -> controllers -> plant -> pwc/odom;
 - `--via-mavlink`: the same, with the plant replaced by the simulated MAVLink craft and the
   MAVLink bridge in between (controllers -> bridge -> RC_CHANNELS_OVERRIDE over loopback UDP ->
   simulated craft -> telemetry -> bridge -> pwc/odom).
 
-Both must complete. The MAVLink run's gap RMS error and cross-track RMS, both after the
-catch-up (metrics.json: gap.rms_error_after_catchup, cross_track.rms_after_catchup), must be
-no more than 20 % above the direct run's, with an absolute floor of 0.2 m on the allowance
-(mavlink <= direct + max(0.2 x direct, 0.2 m)) so that two small figures (a few decimetres,
-which GNSS noise and DDS timing alone move by that much) do not turn the ratio into noise.
-The bound is one-sided, "as well as the direct plant": on a loaded 2-core machine the direct
-run itself spreads by more than 20 % from run to run (gap RMS 0.76 and 1.10 m seen), so a
-MAVLink run that does better is not a failure. So that a poor direct run cannot make the
-comparison vacuous, the MAVLink run must also meet absolute bounds (gap RMS error <= 1.5 m,
-the issue-4 acceptance figure for this scenario; cross-track RMS <= 1.0 m). The absolute
-bounds hold on any machine; the relative comparison is asserted only while the 1-minute load
-average stays at or below the number of cores (before and after the runs): on an overloaded
-machine the free-running MAVLink leg falls behind (gap RMS 0.97 m against 0.46 m direct at
-load 10-12 on 2 cores), which says nothing about the MAVLink path, so it is printed instead.
-It goes when the simulated MAVLink craft becomes a lockstep clock master.
+Both must complete with no late lockstep participant. The MAVLink run's gap RMS error and
+cross-track RMS, both after the catch-up (metrics.json: gap.rms_error_after_catchup,
+cross_track.rms_after_catchup), must be no more than 20 % above the direct run's, with an
+absolute floor of 0.2 m on the allowance (mavlink <= direct + max(0.2 x direct, 0.2 m)) so
+that two small figures (a few decimetres, which GNSS noise alone moves by that much) do not
+turn the ratio into noise. The bound is one-sided, "as well as the direct plant": a MAVLink
+run that does better is not a failure. So that a poor direct run cannot make the comparison
+vacuous, the MAVLink run must also meet absolute bounds (gap RMS error <= 1.5 m, the issue-4
+acceptance figure for this scenario; cross-track RMS <= 1.0 m).
 And the MAVLink run's pwc/odom must have come from the bridge: no plant ran, and the bridge's
 own diagnostics count the odometry it published (as many as the recording holds, at its
 telemetry rate; the runner asks for 50 Hz, the plant's pwc/odom rate, and sends commands at
@@ -36,7 +26,6 @@ telemetry rate; the runner asks for 50 Hz, the plant's pwc/odom rate, and sends 
 chain's cross-track RMS was about 0.45 m against 0.2 m direct).
 """
 import json
-import os
 import subprocess
 import sys
 
@@ -51,7 +40,6 @@ DURATION = 65.0
 EVALUATE_AFTER = 35.0         # s: the catch-up from the 30 m start gap is over by then
 RELATIVE = 0.20
 FLOOR = 0.2                   # m
-MAVLINK_RTF = 1.0             # free-running: slow enough for a loaded 2-core machine
 
 SCENARIO = {
     'name': 'full_chain_straight',
@@ -67,14 +55,15 @@ SCENARIO = {
 def _run(scenario_file, out, env, via_mavlink):
     argv = [sys.executable, '-m', 'pwc_sim_ros.evaluation.scenario', 'run', str(scenario_file), '--out', str(out),
             '--quiet']
-    argv += ['--free-running', '--rtf', str(MAVLINK_RTF)]
     if via_mavlink:
         argv.append('--via-mavlink')
-    proc = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=400)
+    proc = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=1500)
     assert proc.returncode == 0, f'{"mavlink" if via_mavlink else "direct"} run failed:\n' \
                                  f'{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}'
     m = json.loads((out / 'metrics.json').read_text())
     assert m['run']['ok'] and m['run']['sim_time_s'] >= DURATION, m['run']
+    assert m['lockstep']['on'] and m['lockstep']['held_at_end'], m['lockstep']
+    assert m['lockstep']['late_events'] == 0, m['lockstep']
     return m
 
 
@@ -92,7 +81,6 @@ def test_mavlink_chain_follows_as_well_as_the_direct_plant(tmp_path):
     f = tmp_path / 'full_chain.yaml'
     f.write_text(yaml.safe_dump(SCENARIO))
     env = ros_env(0, str(tmp_path / 'log'))   # the runner picks its own domain
-    load_before = os.getloadavg()[0]
     direct = _run(f, tmp_path / 'direct', env, via_mavlink=False)
     mav = _run(f, tmp_path / 'mavlink', env, via_mavlink=True)
 
@@ -105,15 +93,8 @@ def test_mavlink_chain_follows_as_well_as_the_direct_plant(tmp_path):
     print(json.dumps({'direct': {k: d for k, (d, _v) in figures.items()},
                       'mavlink': {k: v for k, (_d, v) in figures.items()}}))
     assert figures['gap_rms_error'][1] <= 1.5 and figures['cross_track_rms'][1] <= 1.0, figures
-    load = max(load_before, os.getloadavg()[0])
-    if load <= os.cpu_count():
-        for key, (d, v) in figures.items():
-            assert v <= d + max(RELATIVE * d, FLOOR), f'{key}: mavlink {v:.3f} m vs direct {d:.3f} m'
-    else:
-        # the free-running MAVLink leg falls behind on an overloaded machine (gap RMS 0.97 against 0.46 m
-        # direct at load 10-12 on 2 cores, fresh-clone CI of 21 Dec): reported, not compared
-        print(f'relative comparison not asserted: load average {load:.1f} on {os.cpu_count()} cores '
-              f'(the MAVLink leg is free-running, docs/lockstep.md)')
+    for key, (d, v) in figures.items():
+        assert v <= d + max(RELATIVE * d, FLOOR), f'{key}: mavlink {v:.3f} m vs direct {d:.3f} m'
 
     # pwc/odom of the MAVLink run came from the bridge
     mcap = tmp_path / 'mavlink' / f'{SCENARIO["name"]}.mcap'
@@ -123,7 +104,7 @@ def test_mavlink_chain_follows_as_well_as_the_direct_plant(tmp_path):
     bridge = diag['mavlink_bridge']
     assert bridge['link'] == 'up' and bridge['armed'] == 'True', bridge
     published = int(bridge['odom_published'])
-    # the bridge's last diagnostics come a wall second (4 s simulated) before the recording ends
+    # the bridge's last diagnostics (1 Hz, wall clock) come up to a wall second before the recording ends
     assert 0.8 * counts['pwc/odom'] <= published <= counts['pwc/odom'], (published, counts['pwc/odom'])
     assert counts['pwc/odom'] >= 8.0 * DURATION        # the bridge's 10 Hz telemetry, simulated time
     # the sea truth came from the simulated MAVLink craft as it does from the plant

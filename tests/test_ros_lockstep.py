@@ -4,7 +4,8 @@
   (the ordering rclpy's executor gives: timers before guard conditions in one wait).
 - The same short scenario run on a quiet machine and again with the machine loaded by
   busy processes (two more than there are cores) gives the same metrics to 1 %, no
-  stale-command event and no late participant; the MCAP holds every pwc/odom the plant
+  stale-command event and no late participant, directly and `--via-mavlink` (the
+  simulated MAVLink craft the clock master, the MAVLink bridge a participant); the MCAP holds every pwc/odom the plant
   published (counted by an independent reader, rosbags) with the QoS its publishers offered;
   and a scenario whose expectation cannot be met exits non-zero with a last line that says
   FAIL and names the check.
@@ -98,14 +99,36 @@ SCENARIO = {
 }
 
 
-def _run(tmp_path, label):
-    f = tmp_path / 'lockstep_short.yaml'
-    f.write_text(yaml.safe_dump(SCENARIO))
+def _run(tmp_path, label, scenario=SCENARIO, options=()):
+    f = tmp_path / f'{scenario["name"]}.yaml'
+    f.write_text(yaml.safe_dump(scenario))
     out = tmp_path / label
     env = ros_env(0, str(tmp_path / f'log-{label}'))
-    proc = subprocess.run([sys.executable, '-m', 'pwc_sim_ros.evaluation.scenario', 'run', str(f), '--out', str(out)],
-                          env=env, capture_output=True, text=True, timeout=900)
-    return proc, json.loads((out / 'metrics.json').read_text()), out / 'lockstep_short.mcap'
+    proc = subprocess.run([sys.executable, '-m', 'pwc_sim_ros.evaluation.scenario', 'run', str(f), '--out', str(out),
+                           *options], env=env, capture_output=True, text=True, timeout=900)
+    return proc, json.loads((out / 'metrics.json').read_text()), out / f'{scenario["name"]}.mcap'
+
+
+def _loaded(run):
+    """run() while two more busy processes than there are cores keep the machine loaded."""
+    busy = []
+    try:
+        for _ in range((os.cpu_count() or 2) + 2):
+            busy.append(subprocess.Popen([sys.executable, '-c', 'while True: pass']))
+        return run()
+    finally:
+        for p in busy:
+            p.kill()
+        for p in busy:
+            p.wait()
+
+
+def _differ(mq, ml):
+    """The metrics (every number but the run's wall figures and the round count) that differ by more than 1 %."""
+    a, b = _numbers({k: v for k, v in mq.items() if k != 'run'}), _numbers({k: v for k, v in ml.items() if k != 'run'})
+    a.pop('lockstep.rounds', None), b.pop('lockstep.rounds', None)
+    assert set(a) == set(b)
+    return {k: (a[k], b[k]) for k in a if not math.isclose(a[k], b[k], rel_tol=0.01, abs_tol=1e-6)}
 
 
 def _numbers(d, prefix=''):
@@ -121,16 +144,7 @@ def _numbers(d, prefix=''):
 @pytest.mark.slow
 def test_quiet_and_loaded_runs_give_the_same_metrics(tmp_path):
     quiet, mq, mcap = _run(tmp_path, 'quiet')
-    busy = []
-    try:
-        for _ in range((os.cpu_count() or 2) + 2):
-            busy.append(subprocess.Popen([sys.executable, '-c', 'while True: pass']))
-        loaded, ml, _ = _run(tmp_path, 'loaded')
-    finally:
-        for p in busy:
-            p.kill()
-        for p in busy:
-            p.wait()
+    loaded, ml, _ = _loaded(lambda: _run(tmp_path, 'loaded'))
 
     for proc, m in ((quiet, mq), (loaded, ml)):
         last = proc.stdout.strip().splitlines()[-1]
@@ -143,10 +157,7 @@ def test_quiet_and_loaded_runs_give_the_same_metrics(tmp_path):
         assert m['checks']['waves.capsized']['passed'] and not m['checks']['gap.min']['passed']
         assert m['recording']['lost_total'] == 0, m['recording']
 
-    a, b = _numbers({k: v for k, v in mq.items() if k != 'run'}), _numbers({k: v for k, v in ml.items() if k != 'run'})
-    a.pop('lockstep.rounds', None), b.pop('lockstep.rounds', None)
-    assert set(a) == set(b)
-    off = {k: (a[k], b[k]) for k in a if not math.isclose(a[k], b[k], rel_tol=0.01, abs_tol=1e-6)}
+    off = _differ(mq, ml)
     print(json.dumps({'quiet_wall_s': mq['run']['wall_time_s'], 'loaded_wall_s': ml['run']['wall_time_s'],
                       'gap_rms': (mq['gap']['rms_error'], ml['gap']['rms_error']), 'differ': off}))
     assert not off, off
@@ -162,3 +173,32 @@ def test_quiet_and_loaded_runs_give_the_same_metrics(tmp_path):
     assert (qos['/sim/truth/sea/wave_height']
             and qos['/sim/truth/sea/wave_height'][0].durability.name == 'TRANSIENT_LOCAL')
     assert qos['/pwc/odom'][0].reliability.name == 'RELIABLE' and qos['/pwc/odom'][0].durability.name == 'VOLATILE'
+
+
+MAVLINK_SCENARIO = {
+    'name': 'lockstep_mavlink',
+    'description': 'test: straight lead at 5 m/s, GNSS noise, a beam sea from 6 s, via MAVLink',
+    'duration': 15.0,
+    'real_time_factor': 50.0,
+    'lead': {'path': 'straight', 'speed': 5.0, 'gnss': {'rate': 2.0, 'noise': 1.5, 'seed': 4}},
+    'sea': {'waves': {'model': 'pulse', 'height': 1.2, 'period': 6.0, 'direction_deg': 90.0,
+                      'start_time': 6.0}},
+}
+
+
+@pytest.mark.slow
+def test_via_mavlink_quiet_and_loaded_runs_give_the_same_metrics(tmp_path):
+    """--via-mavlink in lockstep (the simulated MAVLink craft the clock master, the bridge a participant):
+    no late participant, no stale command, and the loaded run's metrics equal the quiet run's to 1 %."""
+    quiet, mq, _ = _run(tmp_path, 'quiet', MAVLINK_SCENARIO, ['--via-mavlink'])
+    loaded, ml, _ = _loaded(lambda: _run(tmp_path, 'loaded', MAVLINK_SCENARIO, ['--via-mavlink']))
+    for proc, m in ((quiet, mq), (loaded, ml)):
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        assert m['run']['ok'] and m['lockstep']['on'] and m['lockstep']['held_at_end'], m['lockstep']
+        assert m['lockstep']['late_events'] == 0, m['lockstep']
+        assert m['failsafe']['stale_commands'] == 0
+        assert m['run']['topic_counts']['pwc/odom'] > 0.9 * 50 * MAVLINK_SCENARIO['duration']  # the bridge's
+    off = _differ(mq, ml)
+    print(json.dumps({'quiet_wall_s': mq['run']['wall_time_s'], 'loaded_wall_s': ml['run']['wall_time_s'],
+                      'gap_rms': (mq['gap']['rms_error'], ml['gap']['rms_error']), 'differ': off}))
+    assert not off, off

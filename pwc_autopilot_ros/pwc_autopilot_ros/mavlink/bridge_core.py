@@ -213,6 +213,7 @@ class LinkThread(threading.Thread):
         self.on_tick_done = on_tick_done
         self.tick_ns = 0                # lockstep: the tick being (or last) processed [ns of simulated time]
         self.tick_done_ns = -1          # lockstep: the last tick whose work is done
+        self._tick_drained: Optional[int] = None
         self.clock = self._tick_clock if self.lockstep else clock
         # longest wait for bytes (wall s): short under simulated time, where a wait computed in
         # simulated seconds would be too long in wall seconds at a real-time factor above 1
@@ -224,7 +225,7 @@ class LinkThread(threading.Thread):
         self.log = log
         self.ros_clock: Callable[[], float] = time.time
         self.inbox: 'queue.Queue' = queue.Queue()
-        self._stop = threading.Event()
+        self._stop_event = threading.Event()   # not _stop: threading.Thread has a method of that name
         self.lock = threading.Lock()
         self._snapshot: Dict[str, object] = {}
         self.fallback_cfg = command_config(p)
@@ -300,7 +301,7 @@ class LinkThread(threading.Thread):
         return int(round(self._next_cmd * 1e9))
 
     def stop(self, timeout: float = 3.0) -> None:
-        self._stop.set()
+        self._stop_event.set()
         self.join(timeout)
 
     def snapshot(self) -> Dict[str, object]:
@@ -417,7 +418,7 @@ class LinkThread(threading.Thread):
             self._run_lockstep()
             return
         period = 1.0 / self.p['rate_hz']
-        while not self._stop.is_set():
+        while not self._stop_event.is_set():
             try:
                 now = self._now()
                 steady = time.monotonic()
@@ -433,24 +434,32 @@ class LinkThread(threading.Thread):
                 if data:
                     self._on_bytes(data, self._now())
                 self._periodic(self._now(), period)
-            except (OSError, ConnectionError) as e:
-                self._close(f'{type(e).__name__}: {e}')
-            except Exception as e:  # never let the I/O thread die
-                self.counters['loop_errors'] += 1
-                if self.counters['loop_errors'] <= 5:
-                    self.log.error(f'I/O loop error: {type(e).__name__}: {e}')
-                time.sleep(0.01)
+            except Exception as e:  # noqa: BLE001
+                if not self._loop_error(e):
+                    time.sleep(0.01)
         self._shutdown()
+
+    def _loop_error(self, e: Exception) -> bool:
+        """An exception in the loop: a socket error closes the connection (True), anything else is counted
+        and logged (False); the I/O thread never dies."""
+        if isinstance(e, (OSError, ConnectionError)):
+            self._close(f'{type(e).__name__}: {e}')
+            return True
+        self.counters['loop_errors'] += 1
+        if self.counters['loop_errors'] <= 5:
+            self.log.error(f'I/O loop error: {type(e).__name__}: {e}')
+        return False
 
     def _run_lockstep(self) -> None:
         """The loop in lockstep (module docstring): a tick's work when the node hands it a tick."""
         period = 1.0 / self.p['rate_hz']
-        while not self._stop.is_set():
+        while not self._stop_event.is_set():
             try:
-                try:
-                    item = self.inbox.get(timeout=0.1)
-                except queue.Empty:
-                    continue
+                item = self.inbox.get(timeout=0.1)
+            except queue.Empty:
+                continue
+            tick = self._tick_drained = None
+            try:
                 tick = self._drain_inbox(self._now(), first=item)
                 if tick is None:
                     continue
@@ -464,13 +473,10 @@ class LinkThread(threading.Thread):
                         break
                     self._on_bytes(data, now)
                 self._periodic(now, period)
-            except (OSError, ConnectionError) as e:
-                self._close(f'{type(e).__name__}: {e}')
-            except Exception as e:  # never let the I/O thread die
-                self.counters['loop_errors'] += 1
-                if self.counters['loop_errors'] <= 5:
-                    self.log.error(f'I/O loop error: {type(e).__name__}: {e}')
-            else:
+            except Exception as e:  # noqa: BLE001
+                self._loop_error(e)
+                tick = self._tick_drained
+            if tick is not None:      # done, or failed and counted: the world goes on (no late tick)
                 self.tick_done_ns = tick
                 if self.on_tick_done is not None:
                     self.on_tick_done(tick)
@@ -501,7 +507,7 @@ class LinkThread(threading.Thread):
                     return tick
             kind = item[0]
             if kind == 'tick':
-                self.tick_ns = tick = int(item[1])
+                self.tick_ns = tick = self._tick_drained = int(item[1])
                 now = self._now()
             elif kind == 'throttle':
                 self.sup.on_throttle(item[1], item[2])

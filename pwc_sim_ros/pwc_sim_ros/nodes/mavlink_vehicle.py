@@ -67,7 +67,7 @@ from pwc_msgs_py.qos import data_publisher_qos, volatile_reliable_qos  # noqa: E
 from pwc_sim_ros.physics.plant_setup import PLANT_MODEL_SPECS, SimulatedCraft  # noqa: E402
 from pwc_sim_ros.world.mavlink_vehicle import SimulatedRover  # noqa: E402
 from pwc_sim_ros.world.sim_time import (LOCKSTEP_SPECS, SIM_TIME_SPECS, ClockPublisher, LockstepMaster,  # noqa: E402
-                                        SeaTruthPublisher, SimulatedTime)
+                                        SeaTruthPublisher, SimulatedTime, lockstep_round)
 from pwc_sim_ros.world.vehicle_link import (VEHICLE_SPECS, VehicleLoop, drain_connection,  # noqa: E402
                                             open_connection, read_connection, vehicle_setup)
 
@@ -106,7 +106,6 @@ class MavlinkVehicleNode(Node):
                           if self.publish_clock and self.lockstep is None else None)
         self.dt_ns = int(round(self.craft.dt * 1e9))
         self._advancing = False
-        self._held_reported = False
         self.sea = SeaTruthPublisher(self, self.craft, p)
         self.loop = VehicleLoop(self.craft, self.vehicle, self.sim_time, 1.0 / p['sea_truth_rate'],
                                 self.sea.publish_sea_state, self.sea.publish_state_truth,
@@ -207,45 +206,15 @@ class MavlinkVehicleNode(Node):
             self._advancing = False
 
     def _lockstep_round(self):
-        st, m = self.sim_time, self.lockstep
         if self.conn is None:
             self.conn = open_connection(self.params)
-        wall = time.monotonic()
-        held = st.waiting
-        target = st.target(wall, m.subscription_count, sim_now=self.craft.time)
-        if target is None:
-            return
-        if held and st.started_without_subscribers:
-            self.get_logger().warning('clock_wait_subscribers not reached; starting simulated time anyway')
-        if m.tick_ns is None:
-            self._exchange(0.0)
-            m.send(0, wall)
-            self.diag.set('lockstep_state', 'running')
-            return
-        for name in m.check(wall):
-            key = name.strip('/').replace('/', '_')
-            self.diag.count('lockstep_late')
-            self.diag.count(f'lockstep_late_{key}')
-            self.get_logger().warning(f'lockstep: {name} did not acknowledge t = {m.tick_ns * 1e-9:.3f} s '
-                                      f'within {m.timeout:g} s (wall); going on without it')
-        if not m.complete():
-            return
-        nxt = m.next_ns()
-        if nxt is None:
-            if not self._held_reported:
-                self._held_reported = True
-                self.diag.set('lockstep_state', 'held')
-                self.diag.set('lockstep_rounds', m.rounds)
-                self._update_diag()
-                self.diag.publish()
-            return
-        steps = -(-nxt // self.dt_ns)
-        if steps * self.craft.dt > target + 1e-9:
-            return          # the real-time-factor ceiling: the steady timer comes back
-        self._held_reported = False
-        self.diag.set('lockstep_state', 'running')
-        self._exchange(steps * self.dt_ns * 1e-9)
-        m.send(steps * self.dt_ns, time.monotonic())
+        steps = int(round(self.craft.time / self.craft.dt))
+        lockstep_round(self, self.lockstep, self.sim_time, steps, self.dt_ns, self.diag, lambda: self._exchange(0.0),
+                       lambda n: self._exchange(n * self.dt_ns * 1e-9), self._report_held)
+
+    def _report_held(self) -> None:
+        self._update_diag()
+        self.diag.publish()
 
     def _exchange(self, target: float) -> None:
         """The bytes waiting on the socket to the flight controller, the plant to target [s], the telemetry out."""

@@ -36,7 +36,7 @@ from pwc_sim_ros.physics.plant_inputs import PlantInputs, command_rejection, pla
 from pwc_sim_ros.physics.plant_setup import PLANT_MODEL_SPECS, SimulatedCraft
 from pwc_sim_ros.physics.imu import IMU_SPECS
 from pwc_sim_ros.world.sim_time import (LOCKSTEP_SPECS, SIM_TIME_SPECS, ClockPublisher, ImuPublisher, LockstepMaster,
-                                        SeaTruthPublisher, SimulatedTime)
+                                        SeaTruthPublisher, SimulatedTime, lockstep_round)
 
 _SIM_TIME = {s.name: s for s in SIM_TIME_SPECS}
 
@@ -82,7 +82,6 @@ class PlantNode(Node):
                           if self.publish_clock and self.lockstep is None else None)
         self.dt_ns = int(round(self.craft.dt * 1e9))
         self._advancing = False
-        self._held_reported = False
         self.odom_published = 0
         self.fix_published = 0
         self.sea = SeaTruthPublisher(self, self.craft, p)
@@ -177,45 +176,17 @@ class PlantNode(Node):
             self._advancing = False
 
     def _lockstep_round(self):
-        st, m = self.sim_time, self.lockstep
-        wall = time.monotonic()
-        held = st.waiting
-        target = st.target(wall, m.subscription_count, sim_now=self.craft.time)
-        if target is None:
-            return
-        if held and st.started_without_subscribers:
-            self.get_logger().warn('clock_wait_subscribers not reached; starting simulated time anyway')
-        if m.tick_ns is None:
-            self._publish_state()
-            m.send(self.steps * self.dt_ns, wall)
-            self.diag.set('lockstep_state', 'running')
-            return
-        for name in m.check(wall):
-            key = name.strip('/').replace('/', '_')
-            self.diag.count('lockstep_late')
-            self.diag.count(f'lockstep_late_{key}')
-            self.get_logger().warn(f'lockstep: {name} did not acknowledge t = {m.tick_ns * 1e-9:.3f} s '
-                                   f'within {m.timeout:g} s (wall); going on without it')
-        if not m.complete():
-            return
-        nxt = m.next_ns()
-        if nxt is None:
-            if not self._held_reported:
-                self._held_reported = True
-                self.diag.set('lockstep_state', 'held')
-                self._set_counts()
-                self.diag.publish()
-            return
-        steps_target = -(-nxt // self.dt_ns)
-        if steps_target * self.craft.dt > target + 1e-9:
-            return          # the real-time-factor ceiling: the steady tick comes back
-        self._held_reported = False
-        self.diag.set('lockstep_state', 'running')
+        lockstep_round(self, self.lockstep, self.sim_time, self.steps, self.dt_ns, self.diag, self._publish_state,
+                       self._lockstep_steps, self._report_held)
+
+    def _lockstep_steps(self, steps_target: int) -> None:
         self._drain_inputs()
         while self.steps < steps_target:
             self._step_once()
-        m.send(self.steps * self.dt_ns, time.monotonic())
-        self.diag.set('lockstep_rounds', m.rounds)
+
+    def _report_held(self) -> None:
+        self._set_counts()
+        self.diag.publish()
 
     def _drain_inputs(self):
         """Take every command waiting in the subscriptions before a lockstep step.

@@ -221,6 +221,7 @@ class LockstepMaster:
         self.excused = set()
         self.late: dict = {}
         self.rounds = 0
+        self.held_reported = False      # lockstep_round: the hold at the current tick has been reported
 
     def subscription_count(self) -> int:
         return self.pub.get_subscription_count()
@@ -284,6 +285,56 @@ class LockstepMaster:
         if wall_now - self.last_send > LOCKSTEP_RESEND:
             self.send(self.tick_ns, wall_now)
         return []
+
+
+def lockstep_round(node, master: LockstepMaster, sim_time: SimulatedTime, steps: int, dt_ns: int, diag,
+                   begin: Callable[[], None], advance: Callable[[int], None], held: Callable[[], None]) -> None:
+    """One round of a lockstep clock master (docs/lockstep.md), the same for `plant` and `mavlink_vehicle`.
+
+    steps: the plant steps of dt_ns taken so far. Once /clock has its readers: begin() and the first
+    tick; then, whenever every participant has acknowledged (late ones reported in diag and the log),
+    advance(n) steps the plant to n steps (the next tick a participant asked for, on the step grid,
+    not beyond the real-time-factor ceiling) and the tick is sent; held() once when a participant holds
+    the world. diag: a node_support.DiagnosticsPublisher."""
+    import time
+    m = master
+    wall = time.monotonic()
+    waiting = sim_time.waiting
+    target = sim_time.target(wall, m.subscription_count, sim_now=steps * dt_ns * 1e-9)
+    if target is None:
+        return
+    log = node.get_logger()
+    if waiting and sim_time.started_without_subscribers:
+        log.warning('clock_wait_subscribers not reached; starting simulated time anyway')
+    if m.tick_ns is None:
+        begin()
+        m.send(steps * dt_ns, wall)
+        diag.set('lockstep_state', 'running')
+        return
+    for name in m.check(wall):
+        key = name.strip('/').replace('/', '_')
+        diag.count('lockstep_late')
+        diag.count(f'lockstep_late_{key}')
+        log.warning(f'lockstep: {name} did not acknowledge t = {m.tick_ns * 1e-9:.3f} s '
+                    f'within {m.timeout:g} s (wall); going on without it')
+    if not m.complete():
+        return
+    nxt = m.next_ns()
+    if nxt is None:
+        if not m.held_reported:
+            m.held_reported = True
+            diag.set('lockstep_state', 'held')
+            diag.set('lockstep_rounds', m.rounds)
+            held()
+        return
+    steps_target = -(-nxt // dt_ns)
+    if steps_target * dt_ns * 1e-9 > target + 1e-9:
+        return          # the real-time-factor ceiling: the steady tick comes back
+    m.held_reported = False
+    diag.set('lockstep_state', 'running')
+    advance(steps_target)
+    m.send(steps_target * dt_ns, time.monotonic())
+    diag.set('lockstep_rounds', m.rounds)
 
 
 class ImuPublisher:

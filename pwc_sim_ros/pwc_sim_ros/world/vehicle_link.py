@@ -76,7 +76,9 @@ VEHICLE_SPECS = (
               dynamic=False),
     ParamSpec('sea_truth_rate', 50.0, 'rate of pwc/jet_ventilated and sea/wave_phase, simulated time (the '
               "plant's publish_rate)", 'Hz', min=1.0, max=200.0, dynamic=False),
-    ParamSpec('io_period', 0.005, 'longest wait of the I/O thread for incoming bytes between plant steps',
+    ParamSpec('io_period', 0.005, 'longest wait of the I/O thread for incoming bytes between plant steps (in '
+              'lockstep: the period of the steady timer that checks the real-time-factor ceiling and late '
+              'participants)',
               's (wall)', min=0.001, max=0.05, dynamic=False),
 )
 
