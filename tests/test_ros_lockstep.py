@@ -175,15 +175,11 @@ def test_quiet_and_loaded_runs_give_the_same_metrics(tmp_path):
     assert qos['/pwc/odom'][0].reliability.name == 'RELIABLE' and qos['/pwc/odom'][0].durability.name == 'VOLATILE'
 
 
-MAVLINK_SCENARIO = {
-    'name': 'lockstep_mavlink',
-    'description': 'test: straight lead at 5 m/s, GNSS noise, a beam sea from 6 s, via MAVLink',
-    'duration': 15.0,
-    'real_time_factor': 50.0,
-    'lead': {'path': 'straight', 'speed': 5.0, 'gnss': {'rate': 2.0, 'noise': 1.5, 'seed': 4}},
-    'sea': {'waves': {'model': 'pulse', 'height': 1.2, 'period': 6.0, 'direction_deg': 90.0,
-                      'start_time': 6.0}},
-}
+# the same sea and lead, without the estop (the bridge answers it by setting the flight controller to HOLD) or the
+# impossible expectation
+MAVLINK_SCENARIO = {**{k: v for k, v in SCENARIO.items() if k not in ('events', 'expect')},
+                    'name': 'lockstep_mavlink', 'duration': 15.0,
+                    'description': 'test: straight lead at 5 m/s, GNSS noise, a beam sea from 8 s, via MAVLink'}
 
 
 @pytest.mark.slow
