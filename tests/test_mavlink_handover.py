@@ -326,3 +326,16 @@ def test_io_reboot_applies_mode_again_and_does_not_arm():
     assert sum(1 for c, _ in longs if c == 511) >= 5          # stream intervals again
     assert sum(1 for m in sent if m.get_type() == 'PARAM_REQUEST_READ') >= 5
     assert io.counters['vehicle_reboots_detected'] == 1
+
+
+def test_io_thread_stop_ends_the_thread_and_returns():
+    """stop() ends the running I/O thread and returns, twice in a row: the bridge's shutdown goes on
+    to stop its services thread (a stop() that raised once the thread had ended left that thread
+    inside rclpy at interpreter exit, and the process aborted with exit -6)."""
+    io, _, _ = _io()
+    io.conn = None
+    io._next_open = math.inf    # never opens its connection: no socket
+    io.start()
+    io.stop(timeout=5.0)
+    assert not io.is_alive()
+    io.stop(timeout=5.0)
