@@ -85,16 +85,7 @@ def test_root_is_not_a_package():
     assert sorted(r.stdout.split()) == sorted(PACKAGES)
 
 
-# mavlink_bridge: a KNOWN OPEN BUG, three reruns as a stopgap: in about 1 run in 5 on this machine
-# (more under load) the bridge aborts at SIGINT ("terminate called without an active exception",
-# exit -6), with its services' executor thread stopped and joined (nodes/mavlink_bridge.py
-# on_shutdown); not found on 21 Dec (explicit executor before the node, uninstalling rclpy's signal
-# handlers, building the services' executor before the node: none removed it)
-_EXECUTABLES = [pytest.param(pkg, exe, marks=pytest.mark.flaky(reruns=3, reruns_delay=2))
-                if exe == 'mavlink_bridge' else (pkg, exe) for pkg, exe in sorted(EXECUTABLES)]
-
-
-@pytest.mark.parametrize('pkg, exe', _EXECUTABLES)
+@pytest.mark.parametrize('pkg, exe', sorted(EXECUTABLES))
 def test_executable_comes_up_and_exits_cleanly(install_tree, pkg, exe):
     with RosGraph() as g:
         env = install_env(install_tree, g.env)

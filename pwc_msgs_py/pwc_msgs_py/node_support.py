@@ -22,6 +22,16 @@ traceback. At runtime a bad set is rejected with the same reason. run_node
 also turns SIGINT / SIGTERM into a clean exit (code 0) and tolerates a
 second SIGINT during shutdown.
 
+A node that starts threads of its own registers their stop with
+add_shutdown_hook as it starts them: run_node runs the hooks, then the node's
+on_shutdown(), destroys the node and only then shuts rclpy down, also when the
+signal lands inside the node's __init__ (run_node then has no node to call
+on_shutdown on). A daemon thread still inside an rclpy call when the
+interpreter exits aborts the process ("terminate called without an active
+exception", exit -6): CPython ends such a thread by a forced unwind when it
+asks for the GIL back, and the unwind crosses a noexcept frame of rclpy's
+pybind11 wrapper.
+
 Lockstep (docs/lockstep.md): when the environment says PWC_LOCKSTEP=1 and the
 node runs with use_sim_time, run_node attaches a LockstepParticipant to it, so
 that every node of the project takes part in lockstep simulated time without
@@ -501,8 +511,45 @@ class LockstepParticipant:
             pass
 
 
+#: Stops registered by add_shutdown_hook while run_node runs (None outside run_node).
+_shutdown_hooks: Optional[list] = None
+
+
+def add_shutdown_hook(hook: Callable[[], None]) -> None:
+    """Have run_node call hook() at shutdown, before the node is destroyed and rclpy shut down.
+
+    For a node that starts threads calling into rclpy: register the stop (idempotent) before
+    starting the first thread, so that it runs even when a signal interrupts the node's
+    __init__ after that. Hooks run last registered first. Outside run_node (a node built by
+    a test) this does nothing: whoever built the node stops it.
+    """
+    if _shutdown_hooks is not None:
+        _shutdown_hooks.append(hook)
+
+
+def _run_shutdown(node) -> None:
+    """The registered hooks (last first), then node.on_shutdown() and node.destroy_node()."""
+    global _shutdown_hooks
+    hooks = list(reversed(_shutdown_hooks or []))
+    _shutdown_hooks = None
+    own = getattr(node, 'on_shutdown', None) if node is not None else None
+    if own is not None and own not in hooks:   # a bound method compares equal to itself
+        hooks.append(own)
+    for hook in hooks:
+        try:
+            hook()
+        except Exception:
+            pass
+    if node is not None:
+        try:
+            node.destroy_node()
+        except Exception:
+            pass
+
+
 def run_node(factory: Callable[[], object], args=None) -> None:
     """Init rclpy, build the node, spin until SIGINT/SIGTERM, shut down cleanly, exit."""
+    global _shutdown_hooks
     import rclpy
     from rclpy.executors import ExternalShutdownException
 
@@ -511,6 +558,7 @@ def run_node(factory: Callable[[], object], args=None) -> None:
         exe = 'node'
     code = 0
     node = None
+    _shutdown_hooks = []
     rclpy.init(args=args)
     try:
         node = factory()
@@ -537,14 +585,7 @@ def run_node(factory: Callable[[], object], args=None) -> None:
         # print a traceback.
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
-        if node is not None:
-            try:
-                shutdown_hook = getattr(node, 'on_shutdown', None)
-                if shutdown_hook is not None:
-                    shutdown_hook()
-                node.destroy_node()
-            except Exception:
-                pass
+        _run_shutdown(node)
         try:
             rclpy.try_shutdown()
         except Exception:

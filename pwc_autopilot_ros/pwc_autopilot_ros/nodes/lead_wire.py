@@ -66,7 +66,8 @@ from sensor_msgs.msg import NavSatFix
 from pwc_msgs_py import topics
 from pwc_msgs_py.geodesy import LocalTangentPlane
 from pwc_msgs_py.messages import navsatfix, parse_leash_status, twist_stamped
-from pwc_msgs_py.node_support import DiagnosticsPublisher, declare_parameters, now_seconds, node_main
+from pwc_msgs_py.node_support import (DiagnosticsPublisher, add_shutdown_hook, declare_parameters,
+                                      now_seconds, node_main)
 from pwc_msgs_py.params import ParameterError
 from pwc_msgs_py.qos import publisher_qos, subscription_qos
 
@@ -116,6 +117,7 @@ class LeadWireNode(Node):
         if p['send_status']:
             self.create_subscription(DiagnosticStatus, topics.LEASH_STATUS, self._on_status,
                                      subscription_qos(topics.LEASH_STATUS))
+        add_shutdown_hook(self.on_shutdown)   # runs even if a SIGINT interrupts the rest of __init__
         self.reader.start()
         self.get_logger().info(f'lead_wire: {p["format"]} lines from {self.source} -> '
                                f'{topics.LEAD_FIX}, {topics.LEAD_VELOCITY}; authentication '

@@ -46,8 +46,8 @@ from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from pwc_msgs_py import topics  # noqa: E402
 from pwc_msgs_py.messages import navsatfix, odometry, stamp_from_seconds  # noqa: E402
-from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, lockstep_requested,  # noqa: E402
-                                      node_main, now_seconds, subscribe_estop)
+from pwc_msgs_py.node_support import (DiagnosticsPublisher, add_shutdown_hook, declare_parameters,  # noqa: E402
+                                      lockstep_requested, node_main, now_seconds, subscribe_estop)
 from pwc_msgs_py.params import ParameterError  # noqa: E402
 from pwc_msgs_py.qos import publisher_qos, subscription_qos  # noqa: E402
 
@@ -97,17 +97,15 @@ class MavlinkBridgeNode(Node):
                                  subscription_qos(topics.CMD_STEER))
         self.create_subscription(String, topics.SEA_MODE, self._on_sea_mode, subscription_qos(topics.SEA_MODE))
         subscribe_estop(self, self._on_estop)
-        try:
-            self._start_services()
-            # 5 Hz refresh in the default group (serialised with the diagnostics publisher's own 1 Hz
-            # timer); a change of level or message is published at once
-            self.create_timer(0.2, self._update_diagnostics)
-            self.io.start()
-        except BaseException:
-            # a SIGINT during start-up: run_node never gets this node, so stop the services thread
-            # here (a thread left inside its executor aborts the process at exit)
-            self.on_shutdown()
-            raise
+        # before the first thread starts: a SIGINT landing anywhere in the rest of __init__ (the
+        # first log line below takes rclpy's logger tens of ms) leaves run_node without this node,
+        # and a thread left running aborts the process at exit (node_support docstring)
+        add_shutdown_hook(self.on_shutdown)
+        self._start_services()
+        # 5 Hz refresh in the default group (serialised with the diagnostics publisher's own 1 Hz
+        # timer); a change of level or message is published at once
+        self.create_timer(0.2, self._update_diagnostics)
+        self.io.start()
         self.get_logger().info(f'mavlink_bridge on {p["url"]}, {p["command_mode"]}, target '
                                f'{p["target_system"]}/{p["target_component"]}, signing '
                                f'{"on" if p["signing_key_file"] else "off"}')
@@ -269,27 +267,38 @@ class MavlinkBridgeNode(Node):
             d.publish()
 
     def on_shutdown(self):
-        # The services thread must be out of its executor before anything it waits on is
-        # destroyed (else the C++ side aborts the process): wake it, and wait long enough for
-        # a loaded machine to schedule it.
-        thread = getattr(self, '_srv_thread', None)
-        if thread is not None:
-            self._srv_stop.set()
-            try:
-                self._srv_exec.wake()
-            except Exception:
-                pass
-            if thread.is_alive():
-                thread.join(10.0)
-            if not thread.is_alive():
-                try:
-                    self._srv_exec.remove_node(self.srv_node)
-                    self.srv_node.destroy_node()
-                except Exception:
-                    pass
+        """Stop the I/O thread (it leaves the craft a neutral command), then the services thread,
+        and destroy the services' executor and node: all before run_node destroys this node and
+        shuts rclpy down. Idempotent; safe on a node whose __init__ was interrupted."""
+        io = getattr(self, 'io', None)
         try:
-            self.io.stop()
-        except RuntimeError:   # never started (a SIGINT during start-up)
+            if io is not None and io.is_alive():
+                io.stop()
+        finally:
+            self._stop_services()
+
+    def _stop_services(self) -> None:
+        thread = getattr(self, '_srv_thread', None)
+        if thread is None:
+            return
+        self._srv_stop.set()
+        try:
+            self._srv_exec.wake()
+        except Exception:
+            pass
+        # a call in progress waits at most service_timeout for the (stopped) I/O thread; the
+        # margin is for a loaded machine to schedule the thread
+        thread.join(self.service_timeout + 5.0)
+        if thread.is_alive():
+            return   # still inside its executor: destroying what it waits on would abort
+        self._srv_thread = None
+        try:
+            self._srv_exec.shutdown(timeout_sec=1.0)
+        except Exception:
+            pass
+        try:
+            self.srv_node.destroy_node()
+        except Exception:
             pass
 
 

@@ -59,8 +59,8 @@ from std_msgs.msg import Bool, Float64MultiArray, Int32MultiArray  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 from pwc_msgs_py.messages import odometry  # noqa: E402
-from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, now_seconds,  # noqa: E402
-                                      node_main)
+from pwc_msgs_py.node_support import (DiagnosticsPublisher, add_shutdown_hook,  # noqa: E402
+                                      declare_parameters, now_seconds, node_main)
 from pwc_msgs_py.params import datum_specs  # noqa: E402
 from pwc_msgs_py.qos import data_publisher_qos, volatile_reliable_qos  # noqa: E402
 
@@ -126,6 +126,7 @@ class MavlinkVehicleNode(Node):
         self._stop = threading.Event()
         self.conn = None
         self._thread = None
+        add_shutdown_hook(self.on_shutdown)   # runs even if a SIGINT interrupts the rest of __init__
         if self.lockstep is not None:
             # the clock master's rounds run in the executor: this steady timer (the real-time-factor
             # ceiling, resends, late participants) and the last acknowledgement's callback
@@ -264,7 +265,8 @@ class MavlinkVehicleNode(Node):
     def on_shutdown(self):
         self._stop.set()
         if self._thread is not None:
-            self._thread.join(2.0)
+            if self._thread.is_alive():
+                self._thread.join(2.0)
         else:
             self._close()
 
