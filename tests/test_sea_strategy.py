@@ -118,3 +118,28 @@ def test_turn_to_meet_is_head_on_at_every_hit_on_a_long_period_beam_sea():
     assert len(hits) >= 3
     assert all(h >= 150.0 for h in hits)
     assert cruise_time > 10.0                 # and it makes way between the hits
+
+
+def test_zigzag_leg_change_through_the_beam_waits_until_it_can_finish_before_the_next_hit():
+    """Quartering leg -> bow-on leg crosses the beam sector (75-120 deg): a hit during that turn is a
+    beam hit. Just before a hit the turn is held back (the quartering heading kept); just after one it
+    starts, and once started it goes on whatever the phase."""
+    s = SeaStrategy()
+    wave_dir, period = D(90), 8.0                 # waves travel north
+    yaw = D(27)                                   # on the quartering leg: 63 deg off the waves' travel
+
+    def step(target, phase):
+        return s.step(0.0, 0.0, 0.0, yaw, 5.0, *target, WaveInfo(wave_dir, period, phase, 0.0), 5.0)
+
+    leg = step((100.0 * math.cos(D(30)), 100.0 * math.sin(D(30))), 0.5)      # target 30 deg: quartering
+    assert leg.mode is SeaMode.QUARTERING
+    east = (100.0, 0.0)                                                         # target east: beam
+    held = step(east, 0.8)                        # 0.2 of a ~9.8 s encounter left: no time for 82 deg
+    assert held.mode is SeaMode.BEAM and s.holding_turn
+    assert held.heading_ref == pytest.approx(leg.heading_ref)
+    assert abs(math.degrees(wrap_angle(wave_dir - held.heading_ref))) < 75.0   # not in the beam sector
+    turn = step(east, 0.05)                       # just after the hit: the whole period ahead
+    assert not s.holding_turn
+    assert abs(math.degrees(wrap_angle(wave_dir - turn.heading_ref))) == pytest.approx(145.0)
+    again = step(east, 0.9)                       # committed: not stopped half-way
+    assert not s.holding_turn and again.heading_ref == pytest.approx(turn.heading_ref)

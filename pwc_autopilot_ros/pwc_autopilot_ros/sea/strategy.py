@@ -154,6 +154,9 @@ class SeaStrategy:
         self._prev_r: Optional[float] = None
         self._hit_seen = False
         self._last_gamma = 0.0
+        self._crossing = False                       # a turn through the beam sector under way
+        self._last_heading: Optional[float] = None
+        self.holding_turn = False                    # this step held a turn back (diagnostics)
 
     # -- helpers -------------------------------------------------------------
     def classify(self, gamma: float) -> EncounterSector:
@@ -258,9 +261,43 @@ class SeaStrategy:
         else:
             out = self._beam(t, gamma, side, psi_line, psi_head_on, surge, cap, c, lam, r, wave)
         heading, speed, limit, option = out
+        heading = self._gate_beam_crossing(yaw, heading, surge, wave, r)
+        self._last_heading = heading
         self._prev_r = r
         return StrategyOutput(mode, wrap_angle(heading), speed, limit, option, sector, gamma,
                               self._free_speed(option, r, c, lam))
+
+    def _gate_beam_crossing(self, yaw: float, heading: float, surge: float, wave: WaveInfo,
+                            r: Optional[float]) -> float:
+        """Hold back a turn that would sweep the craft's heading into the beam sector until it can be
+        finished before the next hit.
+
+        A leg change of the bow-on zig-zag (quartering at ``quartering_max_aoa_deg`` <-> bow-on at
+        ``beam_meet_aoa_deg``, 82 deg) crosses the beam sector (75-120 deg); a hit during the turn is
+        a beam hit (measured over DDS, beam_sea_T8 with the hull's righting curve: 1 hit, at a leg
+        change). With the phase known the turn starts only while the time to the next hit,
+        (1 - r) T_e at the present encounter angle, exceeds the turn time (``turn_time``) plus
+        ``turn_margin``; until then the last heading reference is held. Once started, a turn is
+        never stopped half-way (the craft would sit in the beam sector). Without a phase nothing is
+        held (nothing to time it by)."""
+        self.holding_turn = False
+        beta = wave.direction
+        lo, hi = (math.radians(b) for b in SECTOR_BOUNDS_DEG[1:3])
+        g_now = abs(wrap_angle(beta - yaw))
+        g_ref = abs(wrap_angle(beta - heading))
+        enters = (g_now < lo and g_ref > lo) or (g_now > hi and g_ref < hi)
+        if not enters:
+            self._crossing = False        # no turn into the beam ahead, or already inside the sector
+            return heading
+        if self._crossing or r is None or self._last_heading is None:
+            self._crossing = True
+            return heading
+        te = encounter_period(max(surge, 0.5), wave.period, wrap_angle(beta - yaw))
+        if (1.0 - r) * te >= self.turn_time(wrap_angle(heading - yaw), surge) + self.params.turn_margin:
+            self._crossing = True
+            return heading
+        self.holding_turn = True
+        return self._last_heading
 
     def _free_speed(self, option: 'RoughOption', r: Optional[float], c: float, lam: float) -> float:
         """The speed the active option sails at when the leash does not cap it [m/s]: what the craft can
