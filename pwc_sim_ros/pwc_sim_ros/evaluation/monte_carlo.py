@@ -45,7 +45,8 @@ Conventions of the table (degrees where a name ends ``_deg``):
   ``gap_held`` = time fraction of the gap (along the lead's true track,
   pwc_sim_ros.evaluation.metrics) inside 20-50 m; ``leash_held`` = gap_held >= ``held_fraction``
   (0.95) and not capsized; ``gap_lost`` = not leash_held; ``at_risk`` = max roll above
-  ``risk_roll_deg`` (45 deg) or any beam-sector wave hit (in seas above ``risk_min_hs``,
+  ``risk_roll_deg`` (22.4 deg: 0.7 of the hull's 32 deg angle of maximum GZ, the acceptance
+  scenarios' physical roll limit, docs/plant.md) or any beam-sector wave hit (in seas above ``risk_min_hs``,
   0.2 m: a crest of a 2 cm sea is no risk) or capsized. ``outcome`` (the picture's
   colour): capsized, else gap_lost, else at_risk, else held.
 - ``max_roll_deg`` / ``max_pitch_deg``: over every plant step (0.01 s), not only the
@@ -136,7 +137,7 @@ class SweepConfig:
     gnss_latency: float = 0.2       # [s]
     record_rate: float = 10.0       # time-series samples for the metrics [Hz]
     held_fraction: float = 0.95     # leash held: time fraction in 20-50 m at least this
-    risk_roll_deg: float = 45.0     # at risk: max roll above this [deg]
+    risk_roll_deg: float = 22.4     # at risk: max roll above this [deg] (0.7 x the 32 deg of max GZ)
     risk_min_hs: float = 0.2        # at risk: beam hits count above this Hs [m] (sea_state's calm limit)
     sea_state_source: str = 'estimator'   # 'estimator': sea/* from the sea_state_estimator; 'truth': the plant's
 
