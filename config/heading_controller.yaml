@@ -19,3 +19,6 @@
     integral_limit: 0.1  # [rad]
     cmd_timeout: 0.5  # [s]
     max_dt: 0.2  # [s]
+    authority_scheduling: true
+    authority_ratio_min: 0.5
+    authority_ratio_max: 8.0

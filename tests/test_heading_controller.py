@@ -119,3 +119,25 @@ def test_future_odometry_stamp_is_stale():
     c = HeadingController()
     out = c.step(10.0, 1.0, 10.0, 0.0, 0.0, 5.0, 500.0)
     assert out.steer == 0.0 and out.reason is SteerReason.STALE_ODOM
+
+
+def test_gains_divided_by_the_jets_steering_authority():
+    """A jet steers by its momentum flux (~ throttle): at 3 m/s with full throttle the craft answers the
+    nozzle 1 / x_ss(3 m/s) = 6.8 times harder than Table 4's model at that speed, and the gains are
+    divided by it;
+    at the speed's own steady throttle nothing changes, and without a throttle neither."""
+    from pwc_autopilot_ros.control.pole_placement import steady_state_throttle
+    c = HeadingController()
+    base = _step(c, 0.0, D(10), 0.0, u=3.0)
+    same = _step(HeadingController(), 0.0, D(10), 0.0, u=3.0, throttle=steady_state_throttle(3.0))
+    full = _step(HeadingController(), 0.0, D(10), 0.0, u=3.0, throttle=1.0)
+    assert same.gains.kp == pytest.approx(base.gains.kp) and same.authority_ratio == pytest.approx(1.0)
+    ratio = 1.0 / steady_state_throttle(3.0)
+    assert 6.0 < ratio < 8.0
+    assert full.authority_ratio == pytest.approx(ratio) and full.gains.kp == pytest.approx(base.gains.kp / ratio)
+    assert abs(full.steer) < abs(base.steer)
+    idle = _step(HeadingController(), 0.0, D(10), 0.0, u=3.0, throttle=0.0)
+    assert idle.authority_ratio == 0.5 and idle.gains.kp == pytest.approx(2.0 * base.gains.kp)
+    off = _step(HeadingController(HeadingControllerParams(authority_scheduling=False)), 0.0, D(10), 0.0,
+                u=3.0, throttle=1.0)
+    assert off.gains.kp == pytest.approx(base.gains.kp)

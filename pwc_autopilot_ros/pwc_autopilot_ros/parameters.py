@@ -354,6 +354,10 @@ _HEADING_ROWS: Dict[str, _Row] = {
     'integral_limit': (None, 'max |Ki * integral|', 'rad', 0.0, 0.8),
     'stale_timeout': ('cmd_timeout', 'odometry or heading reference older than this: steer 0', 's', 0.05, 10.0),
     'max_dt': (None, 'longest integration step accepted', 's', 0.001, 1.0),
+    'authority_scheduling': (None, 'divide the gains by the steering authority, throttle / Table 5 throttle at '
+                             'the speed (pwc/cmd/throttle; a jet steers by its momentum)', '', None, None),
+    'authority_ratio_min': (None, 'lower clamp of the steering-authority ratio', '', 0.05, 1.0),
+    'authority_ratio_max': (None, 'upper clamp of the steering-authority ratio', '', 1.0, 50.0),
 }
 HEADING_CONTROLLER_PARAMS: Tuple[ParamSpec, ...] = datum_specs() + (
     _node_rate(20.0, 'pwc/cmd/steer'),

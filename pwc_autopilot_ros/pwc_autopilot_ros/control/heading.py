@@ -14,6 +14,16 @@ Differences from the thesis (docs/deviations.md):
   reference gives no derivative kick, and no numeric differentiation is needed.
 - Gains are scheduled on surge speed over Table 4's three models (the thesis
   designed at 6 m/s only); tuned gains may override (``gains_mode='tuned'``).
+- Gains are also scheduled on the jet's steering authority (``authority_scheduling``).
+  Table 4's K was identified with the throttle that holds each speed. A water jet steers by
+  turning its momentum flux m_dot v_2, which goes with v_2^2, i.e. with the pump pressure,
+  i.e. with the throttle (eq. 55-56; the thesis's p_1 - p_2 is proportional to throttle). So at
+  surge speed u and throttle x the loop's gain is K(u) x / x_ss(u), with x_ss from Table 5
+  (``steady_state_throttle``): up to about 8 times Table 4's when the craft accelerates from
+  low speed at high throttle. Every PID gain of eq. 83-85 goes as 1 / K, so all three are
+  divided by that ratio, clamped to [``authority_ratio_min``, ``authority_ratio_max``]. Without
+  it the loop, tuned for K(u), limit-cycles at full steer when the throttle is high and the
+  speed low (measured on the plant: +-24 deg at about 1 Hz, yaw rates to 110 deg/s).
 - Anti-windup: conditional integration (only inside ``integral_zone_deg``, not
   while saturated in the direction of the error, not while the jet is
   ventilated), and the integral's contribution is clamped to
@@ -31,7 +41,8 @@ from typing import Optional
 
 from pwc_msgs_py.frames import heading_error, is_fresh
 
-from pwc_autopilot_ros.control.pole_placement import PidGains, scheduled_heading_gains
+from pwc_autopilot_ros.control.pole_placement import (NOMOTO_TABLE, PidGains, scheduled_heading_gains,
+                                                      steady_state_throttle)
 from pwc_autopilot_ros.control.scheduled import ScheduledController
 
 
@@ -59,6 +70,9 @@ class HeadingControllerParams:
     integral_limit: float = 0.1        # integral_limit: max |Ki * integral| [rad], range [0, 0.8]
     stale_timeout: float = 0.5         # stale_timeout: odometry / reference older than this -> steer 0 [s], range [0.05, 10]
     max_dt: float = 0.2                # max_dt: longest integration step accepted [s], range [0.001, 1]
+    authority_scheduling: bool = True  # authority_scheduling: divide the gains by throttle / x_ss(u) (docstring)
+    authority_ratio_min: float = 0.5   # authority_ratio_min: lower clamp of that ratio [-], range [0.05, 1]
+    authority_ratio_max: float = 8.0   # authority_ratio_max: upper clamp of that ratio [-], range [1, 50]
 
     @property
     def steer_limit(self) -> float:
@@ -72,6 +86,7 @@ class HeadingOutput:
     saturated: bool
     reason: SteerReason
     gains: Optional[PidGains] = None
+    authority_ratio: float = 1.0       # the gains were divided by this (steering-authority scheduling)
 
 
 class HeadingController(ScheduledController):
@@ -85,17 +100,29 @@ class HeadingController(ScheduledController):
         g = scheduled_heading_gains(surge_speed, p.zeta, p.omega_b)
         return PidGains(g.kp * p.kp_scale, g.ki * p.ki_scale, g.kd * p.kd_scale)
 
+    def authority_ratio(self, surge_speed: float, throttle: Optional[float]) -> float:
+        """Steering authority now against Table 4's at this speed: throttle / x_ss(u) (module
+        docstring), u clamped to Table 4's speeds (its models are held outside them), the ratio
+        clamped to [authority_ratio_min, authority_ratio_max]; 1 without a usable throttle."""
+        p = self.params
+        if not p.authority_scheduling or throttle is None or not math.isfinite(throttle):
+            return 1.0
+        u = min(max(abs(surge_speed), NOMOTO_TABLE[0][0]), NOMOTO_TABLE[-1][0])
+        ratio = max(throttle, 0.0) / steady_state_throttle(u)
+        return min(max(ratio, p.authority_ratio_min), p.authority_ratio_max)
+
     def _zero(self, reason: SteerReason, error: float = 0.0) -> HeadingOutput:
         self.reset()
         return HeadingOutput(0.0, error, False, reason)
 
     def step(self, now: float, heading_ref: Optional[float], ref_time: Optional[float],
              yaw: Optional[float], yaw_rate: float, surge_speed: float, odom_time: Optional[float],
-             ventilated: bool = False, estop: bool = False) -> HeadingOutput:
+             ventilated: bool = False, estop: bool = False, throttle: Optional[float] = None) -> HeadingOutput:
         """One control step at time ``now`` [s].
 
         heading_ref [rad ENU] stamped ref_time [s]; yaw [rad ENU], yaw_rate [rad/s FLU],
-        surge_speed [m/s] from odometry stamped odom_time [s].
+        surge_speed [m/s] from odometry stamped odom_time [s]; throttle: the throttle being
+        applied (fraction), for the authority scheduling; None: not known, no scheduling.
         """
         p = self.params
         if estop:
@@ -108,6 +135,9 @@ class HeadingController(ScheduledController):
             return self._zero(SteerReason.STALE_REFERENCE)
         e = heading_error(heading_ref, yaw)
         g = self.gains(abs(surge_speed))
+        a = self.authority_ratio(surge_speed, throttle)
+        if a != 1.0:
+            g = PidGains(g.kp / a, g.ki / a, g.kd / a)
         limit = p.steer_limit
         unsat_wo_i = g.kp * e - g.kd * yaw_rate
         # conditional integration (anti-windup)
@@ -124,4 +154,4 @@ class HeadingController(ScheduledController):
         self._last_e = e
         u = unsat_wo_i + g.ki * self.integral
         steer = min(max(u, -limit), limit)
-        return HeadingOutput(steer, e, abs(u) > limit, SteerReason.OK, g)
+        return HeadingOutput(steer, e, abs(u) > limit, SteerReason.OK, g, a)

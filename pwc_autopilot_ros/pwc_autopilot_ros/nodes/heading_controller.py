@@ -4,7 +4,9 @@ A thin shell over control.heading.HeadingController (PID by pole placement,
 gain-scheduled on surge speed, error wrapped by eq. 98, derivative on the
 measured yaw rate, anti-windup). Inputs: pwc/ref/heading (ENU yaw),
 pwc/odom (yaw from the orientation, yaw rate = twist.angular.z in base_link,
-surge = twist.linear.x), pwc/jet_ventilated (integration frozen), pwc/estop.
+surge = twist.linear.x), pwc/jet_ventilated (integration frozen), pwc/estop, and
+pwc/cmd/throttle (the surge controller's throttle, for the steering-authority scheduling;
+older than ``cmd_timeout`` it is not used and the gains are Table 4's at the speed).
 Every 1/``rate`` s of the node clock it publishes the steer, never beyond
 ``steer_limit_deg``; odometry or reference older than ``cmd_timeout``
 (odometry by its header stamp, the Float64 reference by receipt time on the
@@ -19,7 +21,7 @@ from pwc_msgs_py import topics
 from pwc_msgs_py.node_support import DiagnosticsPublisher, node_main, now_seconds
 
 from pwc_autopilot_ros.control.heading import HeadingController, SteerReason
-from pwc_autopilot_ros.nodes.controller_inputs import ControllerNode
+from pwc_autopilot_ros.nodes.controller_inputs import ControllerNode, FloatReference
 from pwc_autopilot_ros.parameters import HEADING_CONTROLLER_PARAMS, build_heading_controller
 
 PARAMS = HEADING_CONTROLLER_PARAMS
@@ -30,6 +32,7 @@ class HeadingControllerNode(ControllerNode):
         super().__init__('heading_controller', PARAMS, build_heading_controller, HeadingController,
                          topics.CMD_STEER)
         self.saturated_steps = 0
+        self.throttle = FloatReference(self, self.diag, topics.CMD_THROTTLE, 'throttle', clamp=(0.0, 1.0))
         self._start(f'steer limit {self.params["steer_limit_deg"]} deg')
 
     # -- step --------------------------------------------------------------------
@@ -40,7 +43,7 @@ class HeadingControllerNode(ControllerNode):
         vent = inp.ventilated_now(now, self.params['cmd_timeout'])
         out = self.ctrl.step(now, self.heading_ref.value, self.heading_ref.time, None if o is None else o.yaw,
                              0.0 if o is None else o.r, 0.0 if o is None else o.u, inp.odom_time,
-                             vent, inp.estop)
+                             vent, inp.estop, throttle=self.throttle.fresh(now, self.params['cmd_timeout']))
         lim = self.ctrl.params.steer_limit
         steer = out.steer
         if not math.isfinite(steer):
@@ -54,6 +57,7 @@ class HeadingControllerNode(ControllerNode):
         d.set('yaw', None if self.inputs.odom is None else self.inputs.odom.yaw)
         d.set('ref_age', None if self.heading_ref.time is None else round(now - self.heading_ref.time, 3))
         d.set('saturated_steps', self.saturated_steps)
+        d.set('throttle', self.throttle.value)
 
     def _report_step(self, d, out):
         d.set('steer', round(out.steer, 4))
@@ -63,6 +67,7 @@ class HeadingControllerNode(ControllerNode):
         self._report_gains(d, out.gains)
         if out.gains is not None:
             d.set('kd', round(out.gains.kd, 4))
+        d.set('authority_ratio', round(out.authority_ratio, 3))
 
     def _status(self, out):
         if out.reason is SteerReason.OK:

@@ -328,7 +328,7 @@ class CaseAutopilot:
                              ventilated=o_vent, estop=self.estop, throttle_limit=refs.throttle_limit,
                              throttle_limit_time=now if refs.throttle_limit is not None else None)
         ho = self.heading.step(now, refs.heading_ref, now, o_yaw, o_r, o_u, o_t, ventilated=o_vent,
-                               estop=self.estop)
+                               estop=self.estop, throttle=so.throttle)
         self.throttle, self.steer = so.throttle, ho.steer
 
     def record(self):

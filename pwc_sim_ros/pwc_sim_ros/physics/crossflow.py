@@ -1,11 +1,8 @@
 """Cross-flow drag of the PWC hull (Fossen's cross-flow drag principle), pure Python/numpy.
 
-Not yet in the plant (issue #12): wired into plant_model with the constants below, full steer for
-30 s at the 5 m/s throttle became a steady 54 deg/s turn of 8.7 m diameter at 4.1 m/s (was a spin-up
-to ~970 deg/s), but Table 4's Nomoto T then needed the surge constants refitted (c_u -270.7 ->
--76.25, k_T 9.34 -> 15.68), which lengthened the coast from 5 m/s by 3.6 m and brought a
-position-only lead's braking case from 12.4 to 9.4 m; that goes in with the SI added mass, which
-changes Table 4's fit again (docs/plant.md, "Cross-flow drag (computed, not yet in the plant)").
+In the plant (issue #12): ``CraftParameters`` carries the same constants (crossflow_rho,
+crossflow_draught, crossflow_cd, length), so the functions below take either it or a
+``CrossflowHull``; plant_model adds ``crossflow_moment`` and ``crossflow_sway_force``.
 
 Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed. (Wiley 2021), section 6.4
 ("cross-flow drag principle"), and the ``crossFlowDrag`` / ``Hoerner`` functions of his Python Vehicle
@@ -110,13 +107,13 @@ def crossflow_integrals(xp, v, r, a):
     return i_n, i_y
 
 
-def crossflow_moment(v, r, craft: CrossflowHull) -> np.ndarray:
-    """N_cf [N m] of the hull, numpy arrays."""
+def crossflow_moment(v, r, craft) -> np.ndarray:
+    """N_cf [N m] of the hull (``CrossflowHull`` or ``CraftParameters``), numpy arrays."""
     i_n, _ = crossflow_integrals(np, np.asarray(v, float), np.asarray(r, float), 0.5 * craft.length)
     return -craft.crossflow_coefficient * i_n
 
 
-def crossflow_sway_force(v, r, craft: CrossflowHull) -> np.ndarray:
+def crossflow_sway_force(v, r, craft) -> np.ndarray:
     """The yaw-dependent part of Y_cf [N]: Y_cf(v, r) - Y_cf(v, 0).  The pure-sway part
     -1/2 rho T C_d L v |v| is Table 3's quadratic sway damping (c_sway) and is not added twice."""
     a = 0.5 * craft.length

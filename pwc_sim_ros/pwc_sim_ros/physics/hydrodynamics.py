@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from pwc_sim_ros.physics.craft_parameters import CraftParameters
+from pwc_sim_ros.physics.crossflow import crossflow_moment, crossflow_sway_force
 
 
 def _skew(a):
@@ -70,6 +71,8 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     surge: d_u u|u|/(1+|u|)            (eq. 53 as the drag force, a_l = a/(1+|u|))
     yaw:   (N_r0 + N_rU U - c_psi rho/2 |r|) r, U = sqrt(u^2 + v^2) (speed through water)   (eq. 54 as D_psi r plus a speed-scaled linear term)
     sway, heave, roll, pitch: (d_lin - c rho/2 |x|) x   (Table 3 quadratic plus linear)
+    cross-flow (Fossen 2021 sec. 6.4, crossflow.py): minus N_cf(v, r) in yaw; minus the yaw-dependent
+    part Y_cf(v, r) - Y_cf(v, 0) in sway (its pure-sway part is Table 3's c_sway term above).
     """
     nu_r = np.atleast_2d(nu_r)
     u, v, w, p, q, r = nu_r.T
@@ -81,22 +84,22 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     out[:, 3] = (c.roll_damping_linear + c.quadratic_damping(c.c_roll) * np.abs(p)) * p
     out[:, 4] = (c.pitch_damping_linear + c.quadratic_damping(c.c_pitch) * np.abs(q)) * q
     out[:, 5] = (c.yaw_damping_linear + c.yaw_damping_per_speed * np.hypot(u, v)
-                 + c.quadratic_damping(c.c_yaw) * np.abs(r)) * r
+                 + c.quadratic_damping(c.c_yaw) * np.abs(r)) * r - crossflow_moment(v, r, c)
+    out[:, 1] -= crossflow_sway_force(v, r, c)
     return out
 
 
 def restoring_force(eta, craft: CraftParameters) -> np.ndarray:
     """g(eta): force rows of eq. 37, rho g A_wp z [-sin theta, cos theta sin phi, cos theta cos phi]
-    (conservative; small-angle limit eq. 38), roll moment m g GZ(phi) of the hull's righting curve
-    (craft.righting_curve(); eq. 38's rho g Delta GM_T phi for roll_restoring 'linear'), pitch
-    rho g Delta GM_L theta (eq. 38), yaw 0."""
+    (conservative; small-angle limit eq. 38), moment rows of eq. 38 (rho g Delta GM_T phi,
+    rho g Delta GM_L theta, 0)."""
     eta = np.atleast_2d(eta)
     g = np.zeros_like(eta, dtype=float)
     kz = craft.heave_stiffness * eta[:, 2]
     g[:, 0] = -kz * np.sin(eta[:, 4])
     g[:, 1] = kz * np.cos(eta[:, 4]) * np.sin(eta[:, 3])
     g[:, 2] = kz * np.cos(eta[:, 4]) * np.cos(eta[:, 3])
-    g[:, 3] = craft.righting_curve().moment(eta[:, 3])
+    g[:, 3] = craft.roll_stiffness * eta[:, 3]
     g[:, 4] = craft.pitch_stiffness * eta[:, 4]
     return g
 

@@ -1,0 +1,150 @@
+"""Full-steer turns, yaw at rest and the cross-flow drag that bounds them (pure, no ROS).
+
+Reference figures (shared/design/physics-anchors.md, "Turning", estimates): at 5 m/s and full steer a
+PWC turns on a circle of 2-4 boat lengths (7-13 m for the 3.35 m craft) at 40-85 deg/s, and loses
+speed in the turn; with the throttle off a jet craft has no steering authority (SAE J2608).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from pwc_sim_ros.physics.actuators import ActuatorParameters
+from pwc_sim_ros.physics.craft_parameters import CraftParameters
+from pwc_sim_ros.physics.crossflow import (crossflow_integrals, crossflow_moment, crossflow_sway_force,
+                                           derive_from_hull, hoerner_cd, strip_crossflow)
+from pwc_sim_ros.physics.identification import throttle_for_speed
+from pwc_sim_ros.physics.plant_model import PlantModel
+
+CRAFT = CraftParameters()
+FULL_STEER = math.radians(24.0)          # the nozzle's travel (thesis 7.1, ActuatorParameters.steer_limit)
+DT = 0.01
+
+
+def _yaw_rate_bound(craft, throttle, steer):
+    """Upper bound [rad/s] of |r| at a throttle and nozzle angle: the jet's yaw moment is largest at
+    u_r = 0 (static thrust k_T v_2^2, eq. 55), and the cross-flow moment is at least
+    1/2 rho T C_d a^4 r^2 / 2 for any sway (crossflow.py), the linear yaw terms only add damping."""
+    v2 = craft.jet_velocity(throttle)
+    moment = craft.yaw_lever * craft.jet_thrust_gain * v2 * v2 * math.sin(steer)
+    k_r = craft.crossflow_coefficient * (0.5 * craft.length) ** 4 / 2.0
+    return math.sqrt(moment / k_r)
+
+
+def _full_steer(u0, throttle, seconds=30.0, steer=FULL_STEER):
+    """Craft straight at u0 [m/s], full steer commanded with ``throttle`` held (real actuators)."""
+    plant = PlantModel(1, CRAFT, ActuatorParameters())
+    plant.reset(nu=[u0, 0, 0, 0, 0, 0], throttle=throttle)
+    rows = []
+    for _ in range(int(round(seconds / DT))):
+        plant.step(throttle, steer, DT)
+        rows.append((plant.time, plant.speed[0], plant.nu[0, 5], plant.eta[0, 0], plant.eta[0, 1]))
+    return np.array(rows).T
+
+
+@pytest.mark.parametrize('u0', [2.0, 5.0])
+def test_full_steer_for_30_s_is_a_steady_turn_that_keeps_way(u0):
+    """Throttle held at the 5 m/s straight-line value (identification.throttle_for_speed), full steer
+    for 30 s, starting straight at 2 or at 5 m/s."""
+    throttle = throttle_for_speed(5.0, CRAFT)
+    t, speed, r, north, east = _full_steer(u0, throttle)
+    last = t > 20.0
+    r_last = r[last]
+    bound = _yaw_rate_bound(CRAFT, throttle, FULL_STEER)
+    assert math.degrees(bound) < 95.0                          # 93 deg/s with the shipped constants
+    assert np.max(np.abs(r)) <= bound                          # bounded all the way, not only at the end
+    assert np.ptp(r_last) < 0.05 * np.mean(r_last)             # steady: varies < 5 % over the last 10 s
+    assert 40.0 <= math.degrees(np.mean(r_last)) <= 85.0       # anchors: 40-85 deg/s at 5 m/s, full steer
+    assert 0.3 * 5.0 < np.mean(speed[last]) < 0.95 * 5.0       # keeps way, and loses speed in the turn
+    diameter = 0.5 * (np.ptp(north[last]) + np.ptp(east[last]))  # > 1.5 turns in the last 10 s
+    assert 2.0 * CRAFT.length <= diameter <= 4.0 * CRAFT.length   # 7-13 m: 2-4 boat lengths
+    assert diameter == pytest.approx(2.0 * np.mean(speed[last]) / np.mean(r_last), rel=0.05)
+
+
+def test_full_steer_is_symmetric_port_and_starboard():
+    throttle = throttle_for_speed(5.0, CRAFT)
+    _, s_port, r_port, _, _ = _full_steer(5.0, throttle, 15.0, -FULL_STEER)
+    _, s_stbd, r_stbd, _, _ = _full_steer(5.0, throttle, 15.0, FULL_STEER)
+    assert r_stbd[-1] > 0.0 > r_port[-1]
+    assert r_port[-1] == pytest.approx(-r_stbd[-1], rel=1e-6) and s_port[-1] == pytest.approx(s_stbd[-1], rel=1e-6)
+
+
+def test_full_steer_from_rest_does_not_spin_up():
+    """The issue's case: from rest, 24 deg at throttle 0.3 gave 764 deg/s after 10 s."""
+    t, speed, r, _, _ = _full_steer(0.0, 0.3, 10.0)
+    assert np.max(np.abs(r)) <= _yaw_rate_bound(CRAFT, 0.3, FULL_STEER)
+    assert math.degrees(r[-1]) < 85.0 and speed[-1] > 3.0
+
+
+def test_a_yawing_craft_at_rest_stops():
+    """Spun to 1 rad/s at rest, no thrust: the cross-flow moment alone would give
+    r = r0 / (1 + k r0 t / I) (k = 285 N m s^2, I = 192.5 kg m^2: 0.12 rad/s at 5 s, 1/t for ever);
+    the linear floor N_r0 makes the tail exponential, so the heading turned is finite."""
+    plant = PlantModel(1, CRAFT)
+    plant.reset(nu=[0, 0, 0, 0, 0, 1.0])
+    rates = []
+    for _ in range(3000):
+        plant.step(0.0, 0.0, DT)
+        rates.append(plant.nu[0, 5])
+    rates = np.array(rates)
+    assert rates[499] < 0.12          # 5 s (the plant before the cross-flow term: 0.52 rad/s)
+    assert rates[999] < 0.05          # 10 s
+    assert 0.0 <= rates[-1] < 0.01    # 30 s: stopped, and no reversal
+    assert plant.eta[0, 5] < 2.5      # the whole spin-down turns the craft less than 145 deg
+
+
+def test_throttle_off_full_steer_has_no_yaw_authority():
+    """SAE J2608 (physics-anchors): off throttle a jet craft hardly steers.  From 5 m/s with the
+    throttle off and full steer the yaw rate stays small; cutting the throttle in a steady full-steer
+    turn lets the turn die out."""
+    _, speed, r, _, _ = _full_steer(5.0, 0.0, 10.0)
+    assert np.max(np.abs(r)) < math.radians(1.0) and speed[-1] < 5.0
+    throttle = throttle_for_speed(5.0, CRAFT)
+    plant = PlantModel(1, CRAFT, ActuatorParameters())
+    plant.reset(nu=[5.0, 0, 0, 0, 0, 0], throttle=throttle)
+    plant.run(throttle, FULL_STEER, 20.0, DT)
+    r_turn = plant.nu[0, 5]
+    plant.run(0.0, FULL_STEER, 3.0, DT)
+    assert 0.0 < plant.nu[0, 5] < 0.15 * r_turn
+
+
+# ------------------------------------------------------------------ the cross-flow term itself
+@pytest.mark.parametrize('v,r', [(0.0, 1.0), (0.3, 0.1), (-0.2, 0.7), (1.0, 0.0), (0.5, -0.4), (-2.0, 0.3),
+                                 (0.4, 0.4 / 1.675), (0.0, 0.0)])
+def test_closed_form_equals_strip_integration(v, r):
+    """Fossen's strip sum over a constant-T, constant-C_d lateral plane == the closed forms."""
+    a = 0.5 * CRAFT.length
+    x = np.linspace(-a, a, 4001)
+    ones = np.ones_like(x)
+    y_strip, n_strip = strip_crossflow(v, r, x, CRAFT.crossflow_draught * ones, CRAFT.crossflow_cd * ones,
+                                       CRAFT.crossflow_rho)
+    assert float(crossflow_moment(v, r, CRAFT)) == pytest.approx(n_strip, rel=1e-6, abs=1e-9)
+    _, i_y = crossflow_integrals(np, np.array(v), np.array(r), a)
+    assert -CRAFT.crossflow_coefficient * float(i_y) == pytest.approx(y_strip, rel=1e-6, abs=1e-9)
+
+
+def test_no_double_counting_with_table3_sway_and_no_pure_sway_moment():
+    v = np.linspace(-2.0, 2.0, 9)
+    assert np.allclose(crossflow_moment(v, 0.0 * v, CRAFT), 0.0)        # symmetric lateral plane
+    assert np.allclose(crossflow_sway_force(v, 0.0 * v, CRAFT), 0.0)    # pure sway stays Table 3's c_sway
+    # ... which is what Table 3's c_sway is: its quadratic coefficient is the pure-sway cross-flow drag
+    pure_sway = CRAFT.crossflow_coefficient * CRAFT.length             # 1/2 rho T C_d L [N s^2/m^2]
+    assert CRAFT.quadratic_damping(CRAFT.c_sway) == pytest.approx(pure_sway, rel=0.25)
+
+
+def test_moment_is_at_least_the_pure_yaw_moment():
+    """|N_cf(v, r)| >= 1/2 rho T C_d a^4 r^2 / 2 for any v: the basis of the yaw-rate bound."""
+    rng = np.random.default_rng(4)
+    v, r = rng.normal(0, 2.0, 2000), rng.normal(0, 1.0, 2000)
+    k_r = CRAFT.crossflow_coefficient * (0.5 * CRAFT.length) ** 4 / 2.0
+    n = crossflow_moment(v, r, CRAFT)
+    assert np.all(np.abs(n) >= k_r * r * r * (1.0 - 1e-12)) and np.all(n * r <= 0.0)
+
+
+def test_shipped_constants_come_from_the_hull():
+    hull = derive_from_hull()
+    assert hull['b_over_2t'] == pytest.approx(2.5, abs=0.01)
+    assert CRAFT.crossflow_draught == pytest.approx(hull['draught'], rel=1e-3)
+    assert CRAFT.crossflow_cd == pytest.approx(hull['cd'], rel=1e-3)
+    assert CRAFT.crossflow_rho == hull['rho'] == 1025.0
+    assert hoerner_cd(0.9880) == pytest.approx(0.8284) and hoerner_cd(2.6) == pytest.approx(0.5962)
