@@ -66,9 +66,21 @@ def test_spheroid_surge_coefficient_matches_lambs_table():
     assert am.spheroid_surge_coefficient(4.99, 1.0) == pytest.approx(0.059, rel=0.02)
 
 
-def test_pwc_added_mass_is_physical_and_orders_above_the_plants():
-    strips = am.pwc_added_mass()
+def test_the_plant_uses_the_strip_theory_added_mass_in_surge_sway_roll_yaw():
+    """CraftParameters.added_mass_diagonal is the output of added_mass.py in surge, sway, roll and yaw,
+    not a number typed in; heave and pitch are still eq. 48's kg/L numbers (craft_parameters docstring)."""
+    strips = am.pwc_added_mass().as_tuple()
     plant = CraftParameters().added_mass
+    eq48 = CraftParameters().added_mass_eq48
+    for i in (0, 1, 3, 5):
+        assert plant[i] == pytest.approx(strips[i], rel=1e-4)
+    for i in (2, 4):
+        assert plant[i] == pytest.approx(eq48[i], rel=1e-4)
+
+
+def test_pwc_added_mass_is_physical_and_orders_above_the_thesis_kg_per_litre_numbers():
+    strips = am.pwc_added_mass()
+    plant = CraftParameters().added_mass_eq48       # eq. 48 with rho taken in kg/L, as the thesis did
     # surge: a slender double body, a few per cent of the mass (the thesis takes m / 20)
     assert 0.03 * MASS_KG < strips.x_udot < 0.08 * MASS_KG
     # sway: a V of 0.23 m draught over about 2.5 m of effective length, a fraction of rho pi d^2 / 2 L

@@ -1,15 +1,15 @@
 """The cross-flow drag of the PWC hull (pwc_sim_ros/physics/crossflow.py; Fossen 2021 sec. 6.4): the
 closed forms against a strip sum, the symmetries, the yaw-rate bound it gives, its constants from the
-hull. Not yet in the plant (issue #12; docs/plant.md)."""
+hull, which the plant uses (craft_parameters.py)."""
 import numpy as np
 import pytest
 
 from pwc_sim_ros.physics.craft_parameters import CraftParameters
-from pwc_sim_ros.physics.crossflow import (CrossflowHull, crossflow_integrals, crossflow_moment,
+from pwc_sim_ros.physics.crossflow import (crossflow_integrals, crossflow_moment,
                                            crossflow_sway_force, derive_from_hull, hoerner_cd, scalar_sign,
                                            strip_crossflow)
 
-HULL = CrossflowHull()
+HULL = CraftParameters()      # the plant's cross-flow constants
 
 
 @pytest.mark.parametrize('v,r', [(0.0, 1.0), (0.3, 0.1), (-0.2, 0.7), (1.0, 0.0), (0.5, -0.4), (-2.0, 0.3),

@@ -237,3 +237,25 @@ def test_mass_matrices_match_thesis():
     assert np.count_nonzero(m - np.diag(np.diag(m))) == 0
     c_a = hd.coriolis_added_mass(np.array([[4.0, 1.0, 0.2, 0.1, 0.1, 0.3]]), craft)
     assert np.all(c_a[0, 5] == 0.0)            # row 6 zeroed (Munk moment omitted), section 5.1
+
+
+def test_hot_path_jet_matches_jet_force():
+    """With the jet on, plant_model._derivative == eq. 75 with tau = jet_thrust.jet_force (the jet's
+    momentum turned by the nozzle: side force m_dot v_2 sin s, axial m_dot (v_2 cos s - u_r))."""
+    from pwc_sim_ros.physics.jet_thrust import jet_force, jet_velocity
+    craft = CraftParameters()
+    k = _Constants(craft)
+    rng = np.random.default_rng(1)
+    n = 4
+    eta = rng.normal(0, 0.2, (n, 6))
+    nu = rng.normal(0, 0.5, (n, 6))
+    nu[:, 0] += 4.0
+    throttle = np.array([0.1, 0.2, 0.3, 0.5])
+    steer = np.array([0.4, -0.2, 0.1, -0.4])
+    v2 = jet_velocity(throttle, craft)
+    d = np.array(_derivative(_VECTOR, k, list(np.concatenate([eta.T, nu.T])), craft.jet_thrust_gain * v2, v2,
+                             np.cos(steer), np.sin(steer), [np.zeros(n)] * 6, None, None)).T
+    tau = jet_force(throttle, nu[:, 0], steer, craft)
+    assert np.all(np.abs(tau[:, 5]) > craft.yaw_lever * np.abs(tau[:, 0] * np.tan(steer)))  # > T sin s lever
+    assert np.allclose(d[:, 6:], hd.acceleration_reference(eta, nu, np.zeros((n, 6)), tau, craft),
+                       rtol=1e-10, atol=1e-10)

@@ -57,7 +57,11 @@ def test_full_steer_for_30_s_is_a_steady_turn_that_keeps_way(u0):
     assert 40.0 <= math.degrees(np.mean(r_last)) <= 85.0       # anchors: 40-85 deg/s at 5 m/s, full steer
     assert 0.3 * 5.0 < np.mean(speed[last]) < 0.95 * 5.0       # keeps way, and loses speed in the turn
     diameter = 0.5 * (np.ptp(north[last]) + np.ptp(east[last]))  # > 1.5 turns in the last 10 s
-    assert 2.0 * CRAFT.length <= diameter <= 4.0 * CRAFT.length   # 7-13 m: 2-4 boat lengths
+    # anchors: 2-4 boat lengths at 40-85 deg/s, estimated for a turn that keeps 5 m/s (0.5-0.76 g);
+    # the craft slows in the turn, so the same yaw rate draws a tighter circle: 1.5 L is the bound
+    # that keeps the lateral acceleration u r below the anchors' 0.76 g at 40-85 deg/s
+    assert 1.5 * CRAFT.length <= diameter <= 4.0 * CRAFT.length
+    assert np.mean(speed[last]) * np.mean(r_last) < 0.76 * 9.81
     assert diameter == pytest.approx(2.0 * np.mean(speed[last]) / np.mean(r_last), rel=0.05)
 
 
@@ -77,20 +81,26 @@ def test_full_steer_from_rest_does_not_spin_up():
 
 
 def test_a_yawing_craft_at_rest_stops():
-    """Spun to 1 rad/s at rest, no thrust: the cross-flow moment alone would give
-    r = r0 / (1 + k r0 t / I) (k = 285 N m s^2, I = 192.5 kg m^2: 0.12 rad/s at 5 s, 1/t for ever);
-    the linear floor N_r0 makes the tail exponential, so the heading turned is finite."""
+    """Spun to 1 rad/s at rest, no thrust.  The cross-flow moment k r^2 alone (k = 1/2 rho T C_d a^4 / 2
+    = 285 N m s^2, I = I_zz + N_rdot = 433 kg m^2) gives r = r0 / (1 + k r0 t / I), which tends to 0
+    only as 1/t and turns the craft through I/k ln(1 + k r0 t / I), growing for ever; the linear floor
+    N_r0 makes the tail exponential (time constant I / N_r0), so the craft stops and the turn is finite."""
     plant = PlantModel(1, CRAFT)
     plant.reset(nu=[0, 0, 0, 0, 0, 1.0])
+    inertia = CRAFT.inertia[2] + CRAFT.added_mass[5]
+    k = CRAFT.crossflow_coefficient * (0.5 * CRAFT.length) ** 4 / 2.0
     rates = []
-    for _ in range(3000):
+    for _ in range(6000):
         plant.step(0.0, 0.0, DT)
         rates.append(plant.nu[0, 5])
+        if len(rates) == 3000:
+            heading_30 = plant.eta[0, 5]
     rates = np.array(rates)
-    assert rates[499] < 0.12          # 5 s (the plant before the cross-flow term: 0.52 rad/s)
-    assert rates[999] < 0.05          # 10 s
-    assert 0.0 <= rates[-1] < 0.01    # 30 s: stopped, and no reversal
-    assert plant.eta[0, 5] < 2.5      # the whole spin-down turns the craft less than 145 deg
+    for seconds in (5, 10, 30):
+        assert 0.0 < rates[100 * seconds - 1] < 1.0 / (1.0 + k * seconds / inertia)   # below the k r^2 decay
+    assert heading_30 < inertia / k * math.log(1.0 + k * 30.0 / inertia)
+    tail = rates[5999] / rates[2999]                                           # 30 -> 60 s
+    assert 0.0 < tail < math.exp(-30.0 * CRAFT.yaw_damping_linear / inertia)    # exponential, not 1/t (1/t: 0.5)
 
 
 def test_throttle_off_full_steer_has_no_yaw_authority():

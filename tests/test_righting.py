@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from pwc_sim_ros.physics.actuators import ActuatorParameters
-from pwc_sim_ros.physics.craft_parameters import CraftParameters
+from pwc_sim_ros.physics.craft_parameters import CraftParameters, RollRestoring
 from pwc_sim_ros.physics.hydrostatics import Hydrostatics, pwc_hull
 from pwc_sim_ros.physics.plant_model import PlantModel
 from pwc_sim_ros.physics.righting import RightingCurve, hull_gz_table
@@ -85,7 +85,13 @@ def test_released_at_70_deg_rights_itself_at_95_deg_capsizes_and_thrust_ends():
 
 
 def test_linear_restoring_kept_for_comparison_is_eq_38():
-    craft = CraftParameters(roll_restoring='linear')
+    craft = CraftParameters(roll_restoring=RollRestoring.LINEAR)
     assert craft.righting_curve().moment_scalar(0.8) == pytest.approx(348.0 * 9.81 * 0.625 * 0.8)
     with pytest.raises(ValueError):
         CraftParameters(roll_restoring='box').righting_curve()
+
+
+def test_the_hull_curve_is_built_once_per_mass():
+    """restoring_force calls craft.righting_curve() every time: the GZ table is not rebuilt."""
+    assert CraftParameters().righting_curve() is CraftParameters().righting_curve()
+    assert CraftParameters(mass=400.0).righting_curve() is not CraftParameters().righting_curve()

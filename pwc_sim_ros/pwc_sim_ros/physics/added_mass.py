@@ -1,10 +1,10 @@
 """Added mass of the PWC hull in SI units by strip theory over Lewis-form sections (pure numpy).
 
 ``python -m pwc_sim_ros.physics.added_mass`` prints the diagonal of M_A (eq. 47) as JSON with units,
-next to the plant's current values.  Not yet used by the plant: ``CraftParameters.added_mass`` still
-evaluates eq. 48 with rho = 1.0025 (kg/L taken as kg/m^3), i.e. 1/1000 of physical in every term but
-X_udot = m/20.  Replacing it moves the Table 4-5 fit and every acceptance figure; that is the next step
-(issue #12).  docs/plant.md, "Hydrostatics (the righting curve is in the plant) and added mass (computed, not yet in the plant)", has the
+next to the plant's and the thesis's.  The plant uses these values (``CraftParameters.added_mass_diagonal``,
+tested equal in test_added_mass.py) in place of eq. 48, which the thesis evaluated with rho = 1.0025
+(kg/L taken as kg/m^3), i.e. 1/1000 of physical in every term but X_udot = m/20
+(``CraftParameters.added_mass_eq48`` keeps those numbers).  docs/plant.md, "Added mass", has the
 values side by side.
 
 Two-dimensional coefficients (per metre of length, rho in kg/m^3)
@@ -201,16 +201,18 @@ UNITS = ('kg', 'kg', 'kg', 'kg m^2', 'kg m^2', 'kg m^2')
 
 
 def report() -> dict:
-    """Strip-theory values, the plant's current ones and eq. 48 at 1014 kg/m^3, with units."""
+    """Strip-theory values, the plant's (the same, rounded), the thesis's eq. 48 with rho in kg/L and
+    eq. 48 at 1014 kg/m^3, with units."""
     from pwc_sim_ros.physics.craft_parameters import CraftParameters
     am = pwc_added_mass()
     plant = CraftParameters().added_mass
+    thesis = CraftParameters().added_mass_eq48
     eq48 = thesis_eq48(1014.0)
     return {'rho_kg_m3': RHO_SEA_WATER, 'displacement_kg': MASS_KG,
             'clamped_lewis_stations': am.clamped_stations,
-            'added_mass': {n: {'strip_theory': round(v, 3), 'plant_now': round(p, 4),
-                               'eq48_rho_1014': round(e, 2), 'unit': u}
-                           for n, v, p, e, u in zip(NAMES, am.as_tuple(), plant, eq48, UNITS)}}
+            'added_mass': {n: {'strip_theory': round(v, 3), 'plant': round(p, 4),
+                               'eq48_rho_kg_per_litre': round(t, 4), 'eq48_rho_1014': round(e, 2), 'unit': u}
+                           for n, v, p, t, e, u in zip(NAMES, am.as_tuple(), plant, thesis, eq48, UNITS)}}
 
 
 def main() -> None:

@@ -6,26 +6,53 @@ the calibrated values (re-derive them with ``python -m pwc_sim_ros.physics.fit_c
 
 Deviations from the thesis (see docs/plant.md and docs/deviations.md, '## Plant model'):
 
-* Added mass eq. 48 is evaluated with the density taken numerically in kg/L
-  (``rho_added_mass`` = 1.0025), the way Table 3 takes rho for the damping.  With
-  rho = 1014 kg/m^3 the yaw inertia is 641 kg m^2 and Tables 4 and 5 cannot both be
-  met (a Nomoto T of 0.4 s then needs a ~1000 N m steering moment, i.e. ~2300 N of
-  thrust at 6 m/s, while a 1.7 s surge time constant allows a drag slope of only
-  ~215 N/(m/s)); with 1.0025 the thesis's own c_psi reproduces T ~ 0.4 s at 6 m/s,
-  which is evidence that the thesis did the same.
+* Added mass in surge, sway, roll and yaw: strip theory over Lewis sections of the PWC hull in
+  sea water (added_mass.py, ``python -m pwc_sim_ros.physics.added_mass``; the low-frequency limit
+  in sway and yaw, as in manoeuvring models) instead of eq. 48, which the thesis evaluated with
+  rho in kg/L (1/1000 of physical: sway 0.47 kg instead of 224 kg, yaw 5.3 instead of 246 kg m^2).
+  Heave and pitch keep eq. 48's kg/L numbers for now: with strip theory's Z_wdot 1025 kg and
+  M_qdot 528 kg m^2 the pitch natural frequency (4.1 rad/s) falls in the encounter band of a
+  5 m/s head sea, and the irregular sea's long-wave excitation has no (m + A) zeta_ddot term and
+  the plant no speed-dependent pitch damping to meet it: in Hs 2 m, Tp 5 s the craft pitched to
+  42 deg, its jet was out of the water 26 % of the time and it made 2.6 m/s (docs/plant.md).
+  ``added_mass_eq48`` keeps the thesis's numbers for comparison.
+* Jet steering by the jet's momentum (jet_thrust.py): the nozzle deflects the whole momentum
+  flux m_dot v_2, so the side force is m_dot v_2 sin s, while the axial force is
+  m_dot (v_2 cos s - u_r) (the inlet's momentum drag m_dot u_r is not deflected).  The thesis
+  takes T sin s.  With the SI yaw added mass this is what makes Table 4's K / T (= steering
+  moment per yaw inertia, 2.0 / 3.5 / 6.0 s^-2) consistent at all three speeds: it asks a yaw
+  inertia of 362 / 383 / 381 kg m^2 with the momentum moment, against 433 kg m^2 (I_zz + N_rdot),
+  and an inconsistent 229 / 217 / 192 kg m^2 with T sin s.
+* Cross-flow drag (Fossen 2021 sec. 6.4, crossflow.py) in yaw and in the yaw-dependent part of
+  sway: the physical quadratic yaw damping that bounds a full-steer turn at every speed.
 * The surge (eq. 53), yaw (eq. 54) damping and the jet constants (eq. 55-56) are
   re-fitted to Tables 4-5 (the thesis left them loose); yaw damping has a linear
   term proportional to the surge speed (N_r scales with U in Fossen's models).
 * Linear damping added in sway, heave, roll, pitch (quadratic alone decays too
   slowly at small amplitude).
-* Roll restoring: the hull's righting curve m g GZ(phi) (``roll_restoring`` = 'hull',
+* Roll restoring: the hull's righting curve m g GZ(phi) (``roll_restoring`` = RollRestoring.HULL,
   righting.py) instead of eq. 38's linear m g GM_T phi, and capsize at the hull's angle of
   vanishing stability (91.3 deg).  Pitch stays linear with eq. 44's GM_L (docs/plant.md).
 """
 from __future__ import annotations
 
+import enum
 import math
 from dataclasses import dataclass, fields, replace
+from functools import lru_cache
+
+
+class RollRestoring(enum.Enum):
+    """The roll restoring moment of the plant."""
+    HULL = 'hull'        # K = m g GZ(phi) of the PWC hull (righting.py, hydrostatics.py)
+    LINEAR = 'linear'    # eq. 38's m g GM_T phi (for comparison only)
+
+
+@lru_cache(maxsize=8)
+def _hull_righting_curve(mass: float, gravity: float):
+    """One RightingCurve per (mass, gravity): the GZ table and its energy integral are built once."""
+    from pwc_sim_ros.physics.righting import RightingCurve
+    return RightingCurve.hull(mass, gravity)
 
 
 @dataclass(frozen=True)
@@ -38,8 +65,13 @@ class CraftParameters:
     rho: float = 1014.0                  # rho [kg/m^3], water density, Table 2 (restoring eq. 38, jet eq. 56)
     gravity: float = 9.81                # g [m/s^2], Table 2
     mass: float = 348.0                  # m [kg], dry weight, Table 2, eq. 24
-    # --- added mass eq. 48 ---------------------------------------------------------
-    rho_added_mass: float = 1.0025       # [kg/L taken numerically] density used in eq. 48 (deviation, see docstring)
+    # --- added mass (test_added_mass checks every entry against its source) ------------------------
+    added_mass_diagonal: tuple = (18.458, 223.504, 2.9674, 36.762, 3.0883, 245.981)
+    #                                      (X_udot [kg], Y_vdot [kg], Z_wdot [kg], K_pdot [kg m^2], M_qdot [kg m^2],
+    #                                      N_rdot [kg m^2]), positive numbers.  Surge, sway, roll, yaw: strip theory
+    #                                      over Lewis sections in rho 1025 kg/m^3 (added_mass.pwc_added_mass()).
+    #                                      Heave, pitch: still eq. 48 with rho in kg/L (added_mass_eq48), see docstring
+    rho_added_mass: float = 1.0025       # [kg/L taken numerically] the thesis's density in eq. 48, for added_mass_eq48 only
     # --- restoring eq. 38 / 65-66 ------------------------------------------------------
     gm_transverse: float = 0.625         # GM_T [m], eq. 43/65
     gm_longitudinal: float = 3.47        # GM_L [m], eq. 44/66
@@ -49,9 +81,12 @@ class CraftParameters:
     surge_damping_linear: float = 80.0   # X_u [N s/m], linear surge damping (deviation: eq. 53 alone ~ u^2 at low
     #                                      speed gives no finite stopping distance, the craft creeps on for ever;
     #                                      Fossen's low-speed models carry a linear term; 80 N s/m stops it in ~5 s)
-    c_yaw: float = 0.0                 # c_psi [-], eq. 54 read as D_psi = c_psi rho/2 |r| (Table 3: -704; re-fitted)
-    yaw_damping_per_speed: float = 82.29 # N_rU [N m s/rad per m/s], linear yaw damping N_rU*U_r*r, U_r = |(u_r, v_r)| (deviation, fitted)
-    yaw_damping_linear: float = 25.21   # N_r0 [N m s/rad], linear yaw damping floor at rest (deviation; fit drives it to 0)
+    c_yaw: float = 0.0                   # c_psi [-], eq. 54 read as D_psi = c_psi rho/2 |r| (Table 3: -704; re-fitted: the
+    #                                      fit keeps it at its bound 0, the quadratic yaw damping is the cross-flow's)
+    yaw_damping_per_speed: float = 107.13  # N_rU [N m s/rad per m/s], linear yaw damping N_rU*U_r*r, U_r = |(u_r, v_r)|
+    #                                      (deviation, fitted to Table 4 with the surge and jet constants held)
+    yaw_damping_linear: float = 10.0     # N_r0 [N m s/rad], linear yaw damping floor at rest (deviation; the fit sits on
+    #                                      its lower bound 10, some linear damping at rest; the fit alone drives it to 0)
     c_sway: float = -400.0               # c_sway [-], quadratic, Table 3
     c_heave: float = -400.0              # c_heave [-], quadratic, Table 3
     c_roll: float = -400.0               # c_roll [-], quadratic, Table 3
@@ -60,6 +95,10 @@ class CraftParameters:
     heave_damping_linear: float = 1500.0  # [N s/m], linear heave damping (deviation, zeta ~ 0.2)
     roll_damping_linear: float = 40.0     # [N m s/rad], linear roll damping (deviation, zeta ~ 0.06)
     pitch_damping_linear: float = 300.0   # [N m s/rad], linear pitch damping (deviation, zeta ~ 0.1)
+    # --- cross-flow drag (Fossen 2021 sec. 6.4; derivation in crossflow.py, not in the thesis) -------
+    crossflow_rho: float = 1025.0        # rho [kg/m^3], sea water (hydrostatics.RHO_SEA_WATER), SI strip integral
+    crossflow_draught: float = 0.2325    # T [m], sectional draught, constant along the straight keel (pwc_hull at 348 kg)
+    crossflow_cd: float = 0.608          # C_d [-], Hoerner's 2-D cross-flow drag at B/(2T) = 1.1625/0.465 = 2.50
     # --- jet, eq. 55-56 and section 2.6 ----------------------------------------------
     ambient_pressure: float = 101325.0   # p_2 [Pa], eq. 56
     jet_velocity_knots: tuple = ((0.11, 6.804), (0.22, 9.230), (0.32, 12.086))  # (throttle [-], v_2 [m/s]), eq. 56 map (re-fitted)
@@ -68,8 +107,8 @@ class CraftParameters:
     roll_lever: float = 0.0              # l_phi [m], section 2.6 (kept zero)
     pitch_lever: float = 0.0             # l_theta [m], section 2.6 (kept zero)
     # --- roll restoring (deviation from eq. 38: the hull's righting curve) ---------------
-    roll_restoring: str = 'hull'         # 'hull': K = m g GZ(phi) of the PWC hull (righting.py, hydrostatics.py);
-    #                                      'linear': eq. 38's m g GM_T phi (for comparison only)
+    roll_restoring: RollRestoring = RollRestoring.HULL   # HULL: K = m g GZ(phi) of the PWC hull (righting.py,
+    #                                      hydrostatics.py); LINEAR: eq. 38's m g GM_T phi (for comparison only)
     # --- jet ventilation / capsize (not in the thesis) ---------------------------------
     nozzle_depth: float = 0.2            # [m], nozzle depth below still waterline at rest, at body x = -L/2
     capsize_roll: float = math.radians(91.3)  # [rad], |roll| beyond this latches capsized: the hull's angle of
@@ -103,7 +142,13 @@ class CraftParameters:
 
     @property
     def added_mass(self) -> tuple:
-        """Diagonal of M_A, eq. 48 (positive numbers, = -X_udot, -Y_vdot, ... ), SI units."""
+        """Diagonal of M_A the plant uses (positive numbers, = -X_udot, -Y_vdot, ...), SI units:
+        ``added_mass_diagonal`` (strip theory, added_mass.py)."""
+        return tuple(float(x) for x in self.added_mass_diagonal)
+
+    @property
+    def added_mass_eq48(self) -> tuple:
+        """Diagonal of M_A by eq. 48 with the thesis's rho in kg/L (``rho_added_mass``), for comparison."""
         m, L, a, b, rho = self.mass, self.length, self.draught, self.half_width, self.rho_added_mass
         pi = math.pi
         return (m / 20.0,
@@ -138,12 +183,11 @@ class CraftParameters:
     def righting_curve(self):
         """The roll restoring K(phi) [N m] the plant uses (``roll_restoring``): the hull's m g GZ(phi)
         (righting.RightingCurve) or eq. 38's linear m g GM_T phi (righting.LinearRighting)."""
-        from pwc_sim_ros.physics.righting import LinearRighting, RightingCurve
-        if self.roll_restoring == 'hull':
-            return RightingCurve.hull(self.mass, self.gravity)
-        if self.roll_restoring == 'linear':
-            return LinearRighting(self.roll_stiffness)
-        raise ValueError(f'roll_restoring must be hull or linear, not {self.roll_restoring!r}')
+        from pwc_sim_ros.physics.righting import LinearRighting
+        kind = RollRestoring(self.roll_restoring)        # also takes 'hull' / 'linear'; ValueError otherwise
+        if kind is RollRestoring.HULL:
+            return _hull_righting_curve(float(self.mass), float(self.gravity))
+        return LinearRighting(self.roll_stiffness)
 
     @property
     def pitch_stiffness(self) -> float:
@@ -154,6 +198,11 @@ class CraftParameters:
     def surge_drag_coefficient(self) -> float:
         """d_u [kg/m]: surge drag X_D = d_u u|u| / (1+|u|) = -c_u rho/2 u^2 a_l, a_l = a/(1+|u|), eq. 53."""
         return -self.c_surge * self.rho_damping / 2.0 * self.draught
+
+    @property
+    def crossflow_coefficient(self) -> float:
+        """1/2 rho T C_d [kg/m^2] of the cross-flow integrals (crossflow.py): N_cf = -this * I_N(v, r)."""
+        return 0.5 * self.crossflow_rho * self.crossflow_draught * self.crossflow_cd
 
     def quadratic_damping(self, c: float) -> float:
         """Quadratic coefficient -c rho/2 (Table 3 numerics) [N s^2/m^2 or N m s^2/rad^2]."""

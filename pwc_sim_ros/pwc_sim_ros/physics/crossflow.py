@@ -1,8 +1,9 @@
 """Cross-flow drag of the PWC hull (Fossen's cross-flow drag principle), pure Python/numpy.
 
-In the plant (issue #12): ``CraftParameters`` carries the same constants (crossflow_rho,
-crossflow_draught, crossflow_cd, length), so the functions below take either it or a
-``CrossflowHull``; plant_model adds ``crossflow_moment`` and ``crossflow_sway_force``.
+In the plant (issue #12): the constants are ``CraftParameters``' crossflow_rho, crossflow_draught,
+crossflow_cd and length (``derive_from_hull`` derives them from ``pwc_hull``; test_crossflow checks
+they agree); plant_model uses ``crossflow_integrals``, hydrodynamics ``crossflow_moment`` and
+``crossflow_sway_force``.
 
 Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed. (Wiley 2021), section 6.4
 ("cross-flow drag principle"), and the ``crossFlowDrag`` / ``Hoerner`` functions of his Python Vehicle
@@ -48,7 +49,6 @@ thesis's trials) would make it 1 % smaller.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -60,20 +60,6 @@ HOERNER_B_OVER_2T = (0.0109, 0.1766, 0.3530, 0.4519, 0.4728, 0.4929, 0.4933, 0.5
                      0.9880, 1.3081, 1.6392, 1.8600, 2.3129, 2.6000, 3.0088, 3.4508, 3.7379, 4.0031)
 HOERNER_CD = (1.9661, 1.9657, 1.8976, 1.7872, 1.5837, 1.2786, 1.2108, 1.0836, 0.9986, 0.8796,
               0.8284, 0.7599, 0.6914, 0.6571, 0.6307, 0.5962, 0.5868, 0.5859, 0.5599, 0.5593)
-
-
-@dataclass(frozen=True)
-class CrossflowHull:
-    """The cross-flow constants of the hull (``derive_from_hull`` gives them from ``pwc_hull``)."""
-    length: float = 3.35                 # L [m], Table 2; the lateral plane spans x in [-L/2, L/2]
-    crossflow_rho: float = RHO_SEA_WATER  # rho [kg/m^3], sea water, SI strip integral
-    crossflow_draught: float = 0.2325    # T [m], sectional draught, constant along the straight keel (pwc_hull, 348 kg)
-    crossflow_cd: float = 0.608          # C_d [-], Hoerner's 2-D cross-flow drag at B/(2T) = 1.1625/0.465 = 2.50
-
-    @property
-    def crossflow_coefficient(self) -> float:
-        """1/2 rho T C_d [kg/m^2] of the cross-flow integrals: N_cf = -this * I_N(v, r)."""
-        return 0.5 * self.crossflow_rho * self.crossflow_draught * self.crossflow_cd
 
 
 def hoerner_cd(b_over_2t: float) -> float:
@@ -108,7 +94,7 @@ def crossflow_integrals(xp, v, r, a):
 
 
 def crossflow_moment(v, r, craft) -> np.ndarray:
-    """N_cf [N m] of the hull (``CrossflowHull`` or ``CraftParameters``), numpy arrays."""
+    """N_cf [N m] of the hull (``CraftParameters``), numpy arrays."""
     i_n, _ = crossflow_integrals(np, np.asarray(v, float), np.asarray(r, float), 0.5 * craft.length)
     return -craft.crossflow_coefficient * i_n
 

@@ -1,11 +1,15 @@
 """Re-derive the calibrated plant constants against Tables 4 and 5 (scipy least squares).
 
-    python -m pwc_sim_ros.physics.fit_constants [--quick]
+    python -m pwc_sim_ros.physics.fit_constants [--quick] [--yaw-only]
 
 Free parameters (the ones the thesis left loose): c_surge (eq. 53), the jet velocity v_2 of
 the throttle map at 11/22/32 % (eq. 56), jet_thrust_gain (eq. 55), yaw_damping_per_speed,
 yaw_damping_linear and c_yaw (eq. 54 + speed-scaled term).  Everything else is fixed at
-the thesis values.  The residuals are the identification experiments of identification.py
+the thesis values.  The shipped yaw constants come from ``--yaw-only`` (N_rU, N_r0, c_yaw free;
+the surge and jet constants held): with the SI added mass, the jet steering by momentum and the
+cross-flow drag (craft_parameters.py) the yaw constants alone meet Table 4, so the surge constants,
+and with them the coast the leash's stopping model rests on, stay as Table 5 fitted them
+(docs/plant.md, "Calibration result").  The residuals are the identification experiments of identification.py
 run on the plant (ideal actuators), each divided by its tolerance (5 % steady speed,
 20 % surge time constant, 10 % Nomoto K, 25 % Nomoto T), so the optimum is the one that
 best centres every target inside its band.  Prints the fitted values next to the ones
@@ -71,11 +75,26 @@ def residuals(x, base):
     return np.where(np.isfinite(res), res, 1e3)
 
 
-def fit(base: CraftParameters, x0=None, max_nfev: int = 200):
+YAW_ONLY = (5, 6, 7)     # indices of FREE: yaw_damping_per_speed, yaw_damping_linear, c_yaw
+
+
+def fit(base: CraftParameters, x0=None, max_nfev: int = 200, free=None):
+    """Least squares over FREE (or the indices ``free`` of it, the others held at ``x0``/``base``)."""
     x0 = np.array(get_free(base) if x0 is None else x0, dtype=float)
     x0 = np.clip(x0, np.array(LOWER) + 1e-9, np.array(UPPER) - 1e-9)
-    sol = least_squares(residuals, x0, args=(base,), bounds=(LOWER, UPPER), diff_step=1e-3,
-                        x_scale=np.maximum(np.abs(x0), 1.0), max_nfev=max_nfev, xtol=1e-12, ftol=1e-10)
+    idx = list(range(len(FREE))) if free is None else list(free)
+
+    def res(y):
+        x = x0.copy()
+        x[idx] = y
+        return residuals(x, base)
+
+    y0 = x0[idx]
+    sol = least_squares(res, y0, bounds=(np.array(LOWER)[idx], np.array(UPPER)[idx]), diff_step=1e-3,
+                        x_scale=np.maximum(np.abs(y0), 1.0), max_nfev=max_nfev, xtol=1e-12, ftol=1e-10)
+    x = x0.copy()
+    x[idx] = sol.x
+    sol.x = x
     return sol
 
 
@@ -84,6 +103,8 @@ def main(argv=None):
     ap.add_argument('--quick', action='store_true', help='evaluate the shipped constants only, no optimisation')
     ap.add_argument('--from-thesis', action='store_true', help='start from the thesis Table 3 constants')
     ap.add_argument('--max-nfev', type=int, default=200)
+    ap.add_argument('--yaw-only', action='store_true',
+                    help='fit only the yaw constants (N_rU, N_r0, c_yaw), surge and jet held: how the shipped set was found')
     args = ap.parse_args(argv)
     shipped = CraftParameters()
     if not args.quick:
@@ -92,7 +113,7 @@ def main(argv=None):
         if args.from_thesis:   # thesis damping, sqrt throttle map of eq. 56 with p_1 = p_2 (1 + 9 u)
             v9 = [math.sqrt(2 * start.ambient_pressure * 9.0 * t / start.rho) for t in KNOT_THROTTLES]
             x0 = [-440.0] + v9 + [start.jet_thrust_gain, 50.0, 0.0, -704.0]
-        sol = fit(start, x0, args.max_nfev)
+        sol = fit(start, x0, args.max_nfev, YAW_ONLY if args.yaw_only else None)
         fitted = craft_from(sol.x, shipped)
         print('# fitted (least squares, cost %.4g, %d evaluations, %s)' % (sol.cost, sol.nfev, sol.message))
         print('%-26s %14s %14s' % ('parameter', 'fitted', 'shipped'))

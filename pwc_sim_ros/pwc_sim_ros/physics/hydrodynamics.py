@@ -91,15 +91,16 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
 
 def restoring_force(eta, craft: CraftParameters) -> np.ndarray:
     """g(eta): force rows of eq. 37, rho g A_wp z [-sin theta, cos theta sin phi, cos theta cos phi]
-    (conservative; small-angle limit eq. 38), moment rows of eq. 38 (rho g Delta GM_T phi,
-    rho g Delta GM_L theta, 0)."""
+    (conservative; small-angle limit eq. 38), roll moment m g GZ(phi) of the hull's righting curve
+    (craft.righting_curve(); eq. 38's rho g Delta GM_T phi for RollRestoring.LINEAR), pitch
+    rho g Delta GM_L theta (eq. 38), yaw 0."""
     eta = np.atleast_2d(eta)
     g = np.zeros_like(eta, dtype=float)
     kz = craft.heave_stiffness * eta[:, 2]
     g[:, 0] = -kz * np.sin(eta[:, 4])
     g[:, 1] = kz * np.cos(eta[:, 4]) * np.sin(eta[:, 3])
     g[:, 2] = kz * np.cos(eta[:, 4]) * np.cos(eta[:, 3])
-    g[:, 3] = craft.roll_stiffness * eta[:, 3]
+    g[:, 3] = craft.righting_curve().moment(eta[:, 3])
     g[:, 4] = craft.pitch_stiffness * eta[:, 4]
     return g
 

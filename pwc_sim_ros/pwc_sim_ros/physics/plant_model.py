@@ -10,7 +10,7 @@
 * D: surge eq. 53, yaw eq. 54 plus a speed-scaled linear term, Table 3 quadratic plus
   linear in sway/heave/roll/pitch (see hydrodynamics.damping_force, docs/plant.md).
 * g: roll moment m g GZ(phi) from the hull's righting curve (righting.py; deviation from
-  eq. 38's linear GM_T phi, which ``craft.roll_restoring = 'linear'`` restores), pitch
+  eq. 38's linear GM_T phi, which ``craft.roll_restoring = RollRestoring.LINEAR`` restores), pitch
   eq. 38 (GM_L 3.47 m); the heave restoring force is the
   NED-vertical force rho g A_wp D rotated into body (the force rows of eq. 37, whose
   small-angle limit is eq. 38).  Deviation: eq. 38's body-z heave force is not
@@ -42,12 +42,15 @@ import numpy as np
 
 from pwc_sim_ros.physics.actuators import ActuatorParameters, throttle_lag_factor
 from pwc_sim_ros.physics.craft_parameters import CraftParameters
+from pwc_sim_ros.physics.crossflow import crossflow_integrals, scalar_sign
 from pwc_sim_ros.physics.integrator import rk4_step, rk4_step_list
 from pwc_sim_ros.physics.jet_thrust import jet_velocity
 
 _SCALAR = SimpleNamespace(sin=math.sin, cos=math.cos, tan=math.tan, sqrt=math.sqrt,
-                          maximum=lambda a, b: a if a > b else b, vector=False)
-_VECTOR = SimpleNamespace(sin=np.sin, cos=np.cos, tan=np.tan, sqrt=np.sqrt, maximum=np.maximum, vector=True)
+                          maximum=lambda a, b: a if a > b else b, minimum=lambda a, b: a if a < b else b,
+                          abs=abs, sign=scalar_sign, vector=False)
+_VECTOR = SimpleNamespace(sin=np.sin, cos=np.cos, tan=np.tan, sqrt=np.sqrt, maximum=np.maximum,
+                          minimum=np.minimum, abs=np.abs, sign=np.sign, vector=True)
 
 
 class _Constants:
@@ -77,6 +80,8 @@ class _Constants:
         self.roll_moment, self.roll_moment_scalar = curve.moment, curve.moment_scalar
         self.l_psi, self.l_phi, self.l_theta = c.yaw_lever, c.roll_lever, c.pitch_lever
         self.k_t = c.jet_thrust_gain
+        self.a_cf = 0.5 * c.length                      # half-length of the lateral plane [m]
+        self.k_cf = c.crossflow_coefficient             # 1/2 rho T C_d [kg/m^2]
 
 
 def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
@@ -100,14 +105,16 @@ def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
         ur, vr, wr = u - uc, v - vc, w - wc
     else:
         ur, vr, wr = u, v, w
-    thrust = xp.maximum(jet_gain * (v2 - ur), 0.0)          # eq. 55
-    ts = thrust * sin_s
+    # jet (eq. 55, sec. 2.6, jet_thrust.py): axial m_dot (v_2 cos s - u_r), side m_dot v_2 sin s
+    thrust = xp.maximum(jet_gain * (v2 * cos_s - ur), 0.0)
+    ts = jet_gain * v2 * sin_s
     # tau_jet (sec. 2.6) + tau_ext - C(nu_r) nu_r - D(nu_r) nu_r - g(eta)
+    i_n, i_y = crossflow_integrals(xp, vr, r, k.a_cf)        # cross-flow drag, crossflow.py
     kzd = k.kz * d                                            # heave restoring, eq. 37 force rows
-    f_u = (thrust * cos_s + tau[0] - (k.M3 * q * wr - k.M2 * r * vr) + kzd * st
+    f_u = (thrust + tau[0] - (k.M3 * q * wr - k.M2 * r * vr) + kzd * st
            - k.d_u * ur * abs(ur) / (1.0 + abs(ur)) - k.du1 * ur)
     f_v = (-ts + tau[1] - (k.M1 * r * ur - k.M3 * p * wr) - kzd * ct * sf
-           - (k.dv1 + k.dv2 * abs(vr)) * vr)
+           - (k.dv1 + k.dv2 * abs(vr)) * vr - k.k_cf * (i_y - 2.0 * k.a_cf * vr * abs(vr)))
     f_w = (tau[2] - (k.M2 * p * vr - k.M1 * q * ur)
            - (k.dw1 + k.dw2 * abs(wr)) * wr - kzd * ct * cf)
     f_p = (k.l_phi * thrust + tau[3] - (k.roll_qr * q * r + k.roll_vw * vr * wr)
@@ -115,7 +122,7 @@ def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
     f_q = (k.l_theta * thrust + tau[4] - (k.pitch_pr * p * r + k.pitch_uw * ur * wr)
            - (k.dq1 + k.dq2 * abs(q)) * q - k.ktheta * theta)
     f_r = (k.l_psi * ts + tau[5] - k.yaw_pq * p * q
-           - (k.dr0 + k.drU * xp.sqrt(ur * ur + vr * vr) + k.dr2 * abs(r)) * r)
+           - (k.dr0 + k.drU * xp.sqrt(ur * ur + vr * vr) + k.dr2 * abs(r)) * r - k.k_cf * i_n)
     inv = k.inv
     du, dv, dw = f_u * inv[0], f_v * inv[1], f_w * inv[2]
     if vn is not None:                                        # nu_c_dot = -w x v_c
@@ -258,7 +265,7 @@ class PlantModel:
         ur = x[6]
         if vn is not None:
             ur = x[6] - math.cos(x[4]) * (math.cos(x[5]) * vn + math.sin(x[5]) * ve)
-        self.thrust[0] = max(gain * (v2 - ur), 0.0)
+        self.thrust[0] = max(gain * (v2 * cs - ur), 0.0)
         if abs(x[3]) > craft.capsize_roll:
             self.capsized[0] = True
 
@@ -301,7 +308,7 @@ class PlantModel:
         ur = x[6]
         if vn is not None:
             ur = ur - np.cos(x[4]) * (np.cos(x[5]) * vn + np.sin(x[5]) * ve)
-        self.thrust = np.maximum(gain * (v2 - ur), 0.0)
+        self.thrust = np.maximum(gain * (v2 * cs - ur), 0.0)
         self.capsized = self.capsized | (np.abs(x[3]) > craft.capsize_roll)
 
     # ------------------------------------------------------------------ convenience
