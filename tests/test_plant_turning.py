@@ -158,3 +158,26 @@ def test_shipped_constants_come_from_the_hull():
     assert CRAFT.crossflow_cd == pytest.approx(hull['cd'], rel=1e-3)
     assert CRAFT.crossflow_rho == hull['rho'] == 1025.0
     assert hoerner_cd(0.9880) == pytest.approx(0.8284) and hoerner_cd(2.6) == pytest.approx(0.5962)
+
+
+def test_heel_in_a_steady_turn_is_outward_and_sized_by_the_lateral_forces_depths():
+    """Unmanned craft, no rider leaning in: in a steady turn the hull's lateral force carries the
+    centripetal force (m + X_udot) u r plus the jet's outward side force F_j, z_h below G, and heels the
+    craft outward; F_j itself, z_j below G, heels it inward.  Quasi-static:
+    m g GM_T phi = -(z_h (m + X_udot) u r - (z_j - z_h) F_j) (starboard turn: phi < 0, to port)."""
+    throttle = throttle_for_speed(5.0, CRAFT)
+    heels = []
+    for steer in (math.radians(10.0), FULL_STEER):
+        plant = PlantModel(1, CRAFT, ActuatorParameters())
+        plant.reset(nu=[5.0, 0, 0, 0, 0, 0], throttle=throttle)
+        plant.run(throttle, steer, 30.0, DT)
+        u, r, phi = plant.nu[0, 0], plant.nu[0, 5], plant.eta[0, 3]
+        assert r > 0.0 and phi < 0.0                                   # starboard turn, heeled to port
+        v2 = CRAFT.jet_velocity(throttle)
+        f_jet = CRAFT.jet_thrust_gain * v2 * v2 * math.sin(steer)
+        moment = (CRAFT.lateral_force_depth * (CRAFT.mass + CRAFT.added_mass[0]) * u * r
+                  - (CRAFT.jet_side_force_depth - CRAFT.lateral_force_depth) * f_jet)
+        estimate = -moment / (CRAFT.mass * CRAFT.gravity * CRAFT.gm_transverse)
+        assert phi == pytest.approx(estimate, rel=0.2)
+        heels.append(math.degrees(-phi))
+    assert 2.0 < heels[0] < heels[1] < 8.0       # 4.0 and 5.4 deg with the shipped constants

@@ -25,6 +25,13 @@ Deviations from the thesis (see docs/plant.md and docs/deviations.md, '## Plant 
   and an inconsistent 229 / 217 / 192 kg m^2 with T sin s.
 * Cross-flow drag (Fossen 2021 sec. 6.4, crossflow.py) in yaw and in the yaw-dependent part of
   sway: the physical quadratic yaw damping that bounds a full-steer turn at every speed.
+* Heel in turns: the hull's lateral force acts at the centre of lateral resistance, z_h below G,
+  and the jet's side force at the nozzle, z_j below G, so each gives a roll moment -z F_y (the
+  thesis puts every force through G, r_g = 0, and the craft turns upright).  In a steady turn the
+  hull's force points to the centre of the turn and heels the craft outward (as a displacement
+  ship); the jet's side force points out and heels it inward; the hull's wins, because it carries
+  the whole centripetal force m u r plus the jet's (docs/plant.md, "Heel in turns").  There is
+  no rider leaning in: the craft is unmanned.
 * The surge (eq. 53), yaw (eq. 54) damping and the jet constants (eq. 55-56) are
   re-fitted to Tables 4-5 (the thesis left them loose); yaw damping has a linear
   term proportional to the surge speed (N_r scales with U in Fossen's models).
@@ -99,6 +106,8 @@ class CraftParameters:
     crossflow_rho: float = 1025.0        # rho [kg/m^3], sea water (hydrostatics.RHO_SEA_WATER), SI strip integral
     crossflow_draught: float = 0.2325    # T [m], sectional draught, constant along the straight keel (pwc_hull at 348 kg)
     crossflow_cd: float = 0.608          # C_d [-], Hoerner's 2-D cross-flow drag at B/(2T) = 1.1625/0.465 = 2.50
+    # --- heel in turns (not in the thesis: r_g = 0 and every force through G) ---------------------
+    cg_above_keel: float = 0.34          # KG [m], hydrostatics.KG_M (GM_T = eq. 43 within 5 %, mass budget 0.344 m)
     # --- jet, eq. 55-56 and section 2.6 ----------------------------------------------
     ambient_pressure: float = 101325.0   # p_2 [Pa], eq. 56
     jet_velocity_knots: tuple = ((0.11, 6.804), (0.22, 9.230), (0.32, 12.086))  # (throttle [-], v_2 [m/s]), eq. 56 map (re-fitted)
@@ -198,6 +207,18 @@ class CraftParameters:
     def surge_drag_coefficient(self) -> float:
         """d_u [kg/m]: surge drag X_D = d_u u|u| / (1+|u|) = -c_u rho/2 u^2 a_l, a_l = a/(1+|u|), eq. 53."""
         return -self.c_surge * self.rho_damping / 2.0 * self.draught
+
+    @property
+    def lateral_force_depth(self) -> float:
+        """z_h [m]: depth below G at which the hull's lateral force (sway damping and cross-flow) acts:
+        the centre of lateral resistance at half the draught, KG - T/2 = 0.34 - 0.116 = 0.224 m."""
+        return self.cg_above_keel - 0.5 * self.crossflow_draught
+
+    @property
+    def jet_side_force_depth(self) -> float:
+        """z_j [m]: depth below G of the nozzle's side force: nozzle_depth below the waterline plus the
+        height of G above it, 0.2 + (0.34 - 0.2325) = 0.3075 m."""
+        return self.nozzle_depth + self.cg_above_keel - self.crossflow_draught
 
     @property
     def crossflow_coefficient(self) -> float:

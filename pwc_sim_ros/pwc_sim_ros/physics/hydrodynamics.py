@@ -73,6 +73,7 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     sway, heave, roll, pitch: (d_lin - c rho/2 |x|) x   (Table 3 quadratic plus linear)
     cross-flow (Fossen 2021 sec. 6.4, crossflow.py): minus N_cf(v, r) in yaw; minus the yaw-dependent
     part Y_cf(v, r) - Y_cf(v, 0) in sway (its pure-sway part is Table 3's c_sway term above).
+    Roll also carries the moment of that lateral force about G, applied ``lateral_force_depth`` below it.
     """
     nu_r = np.atleast_2d(nu_r)
     u, v, w, p, q, r = nu_r.T
@@ -86,6 +87,7 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     out[:, 5] = (c.yaw_damping_linear + c.yaw_damping_per_speed * np.hypot(u, v)
                  + c.quadratic_damping(c.c_yaw) * np.abs(r)) * r - crossflow_moment(v, r, c)
     out[:, 1] -= crossflow_sway_force(v, r, c)
+    out[:, 3] -= c.lateral_force_depth * out[:, 1]     # the hull's lateral force acts z_h below G: K = -z_h Y
     return out
 
 

@@ -58,7 +58,7 @@ def jet_force(throttle, surge_speed, steer, craft: CraftParameters):
     tau = np.zeros(v2.shape + (6,))
     tau[..., 0] = axial
     tau[..., 1] = -side
-    tau[..., 3] = craft.roll_lever * axial
+    tau[..., 3] = craft.roll_lever * axial + craft.jet_side_force_depth * side   # side force z_j below G
     tau[..., 4] = craft.pitch_lever * axial
     tau[..., 5] = craft.yaw_lever * side
     return tau

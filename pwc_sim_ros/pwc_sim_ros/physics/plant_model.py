@@ -9,6 +9,9 @@
 * C = C_RB (eq. 27) + C_A (eq. 51, Munk moment omitted and row 6 zeroed, section 5.1).
 * D: surge eq. 53, yaw eq. 54 plus a speed-scaled linear term, Table 3 quadratic plus
   linear in sway/heave/roll/pitch (see hydrodynamics.damping_force, docs/plant.md).
+* Heel in turns: the hull's lateral force (sway damping and cross-flow) acts z_h below G, the
+  jet's side force z_j below G (craft_parameters.lateral_force_depth, jet_side_force_depth), each
+  adding a roll moment -z F_y (not in the thesis, whose forces all act through G).
 * g: roll moment m g GZ(phi) from the hull's righting curve (righting.py; deviation from
   eq. 38's linear GM_T phi, which ``craft.roll_restoring = RollRestoring.LINEAR`` restores), pitch
   eq. 38 (GM_L 3.47 m); the heave restoring force is the
@@ -81,6 +84,7 @@ class _Constants:
         self.l_psi, self.l_phi, self.l_theta = c.yaw_lever, c.roll_lever, c.pitch_lever
         self.k_t = c.jet_thrust_gain
         self.a_cf = 0.5 * c.length                      # half-length of the lateral plane [m]
+        self.z_h, self.z_j = c.lateral_force_depth, c.jet_side_force_depth   # heel in turns [m below G]
         self.k_cf = c.crossflow_coefficient             # 1/2 rho T C_d [kg/m^2]
 
 
@@ -113,11 +117,11 @@ def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
     kzd = k.kz * d                                            # heave restoring, eq. 37 force rows
     f_u = (thrust + tau[0] - (k.M3 * q * wr - k.M2 * r * vr) + kzd * st
            - k.d_u * ur * abs(ur) / (1.0 + abs(ur)) - k.du1 * ur)
-    f_v = (-ts + tau[1] - (k.M1 * r * ur - k.M3 * p * wr) - kzd * ct * sf
-           - (k.dv1 + k.dv2 * abs(vr)) * vr - k.k_cf * (i_y - 2.0 * k.a_cf * vr * abs(vr)))
+    y_hull = -(k.dv1 + k.dv2 * abs(vr)) * vr - k.k_cf * (i_y - 2.0 * k.a_cf * vr * abs(vr))   # at z_h
+    f_v = -ts + tau[1] - (k.M1 * r * ur - k.M3 * p * wr) - kzd * ct * sf + y_hull
     f_w = (tau[2] - (k.M2 * p * vr - k.M1 * q * ur)
            - (k.dw1 + k.dw2 * abs(wr)) * wr - kzd * ct * cf)
-    f_p = (k.l_phi * thrust + tau[3] - (k.roll_qr * q * r + k.roll_vw * vr * wr)
+    f_p = (k.l_phi * thrust + k.z_j * ts - k.z_h * y_hull + tau[3] - (k.roll_qr * q * r + k.roll_vw * vr * wr)
            - (k.dp1 + k.dp2 * abs(p)) * p - k_phi)
     f_q = (k.l_theta * thrust + tau[4] - (k.pitch_pr * p * r + k.pitch_uw * ur * wr)
            - (k.dq1 + k.dq2 * abs(q)) * q - k.ktheta * theta)
