@@ -26,6 +26,13 @@
       phase_low_cut: 0.07  # [Hz]
       phase_harmonics: 4
       hit_lead: 0.05
+      pulse_search: 100.0  # [s]
+      pulse_threshold: 0.6
+      pulse_lag_ratio: 0.8
+      pulse_max_residual: 0.02  # [period]
+      pulse_max_height_cv: 0.3
+      pulse_min_sharpness: 3.0
+      pulse_min_jump: 0.05  # [m/s^2]
       phase_max_age: 2.0  # [s]
       max_gap: 0.5  # [s]
       hold_time: 10.0  # [s]

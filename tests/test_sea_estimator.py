@@ -104,7 +104,7 @@ def test_regular_wave_height_period_direction_and_phase(name, gamma_deg):
     assert e.wave_height == pytest.approx(hs, rel=0.05)
     assert e.wave_period == pytest.approx(tp, rel=0.05)
     assert abs(math.degrees(wrap_angle(e.wave_direction - beta))) < 10.0
-    assert e.phase_ok
+    assert e.phase_ok and e.phase_reason == 'regular'       # a sine is no pulse train
     # the true phase: the crest passes the craft hit_lead after a hit (thesis 5.4.3 hit window)
     w = 2 * math.pi / tp
     k = w * w / G
@@ -174,3 +174,60 @@ def test_bad_input_is_counted_and_never_corrupts_the_estimate_then_goes_stale():
     est.add_imu(t_end + 30.0, q, (0.0, 0.0, 0.0), (0.0, 0.0, 9.81))
     assert est.rejected['imu_gap'] == 1
     assert est.data_span() == 0.0
+
+
+def pulse_record(onsets, step, pulse_length, duration, noise=2.75e-3, seed=0):
+    """(t, quaternion, gyro, specific force) of a level craft hit by force pulses: a_up steps by
+    ``step`` [m/s^2] at each onset for ``pulse_length`` s and the heave rings after it (the plant's
+    heave resonance, 11.9 rad/s, damping 0.18); 50 Hz integrate-and-dump samples of a 1 kHz
+    simulation, with white noise of the Ellipse2-D accelerometer (5.5e-4 m/s^2/sqrt(Hz) at 50 Hz)."""
+    rng = np.random.default_rng(seed)
+    dt, sub = 1e-3, int(round(1.0 / (RATE * 1e-3)))
+    wn, zeta = 11.9, 0.18
+    tf = np.arange(0.0, duration, dt)
+    force = np.zeros_like(tf)
+    for t0 in onsets:
+        force[(tf >= t0) & (tf < t0 + pulse_length)] = step
+    z = v = 0.0
+    acc = np.empty_like(tf)
+    for i, fi in enumerate(force):
+        a = fi - 2.0 * zeta * wn * v - wn * wn * z
+        acc[i] = a
+        v += a * dt
+        z += v * dt
+    n = len(tf) // sub
+    a_s = acc[:n * sub].reshape(n, sub).mean(axis=1)
+    t_s = tf[sub - 1:n * sub:sub] + dt
+    level = quaternion_from_euler(0.0, 0.0, 0.0)
+    return [(t, level, (0.0, 0.0, 0.0), (0.0, 0.0, G + a + noise * rng.standard_normal()))
+            for t, a in zip(t_s, a_s)]
+
+
+def test_pulse_train_phase_is_locked_to_the_hit_onsets():
+    """A pulse sea's hits, 0.5 m/s^2 steps every 4.3 s (the slope-sized pulse of Hs 0.8-1.5 m is
+    0.3-0.8 m/s^2): the published phase is 0 at every true onset within 0.02 of a period."""
+    te, t_first = 4.3, 1.234
+    onsets = t_first + te * np.arange(30)
+    est = SeaStateEstimator(PARAMS)
+    errs = []
+    for t, q, w, f in pulse_record(onsets, 0.5, 0.1 * te, 120.0):
+        est.add_imu(t, q, w, f)
+        est.add_odom(t, 5.0, 0.0, 0.0)
+        if est.due(t):
+            est.update(t)
+        k = int(np.searchsorted(onsets, t))
+        if k > 0 and t - onsets[k - 1] < 1.0 / RATE and est.phase(t) is not None:
+            r_onset = (est.phase(t) - (t - onsets[k - 1]) / te) % 1.0
+            errs.append((r_onset + 0.5) % 1.0 - 0.5)
+    e = est.current(120.0)
+    assert e.phase_ok and e.phase_reason == 'pulse train'
+    assert e.encounter_period == pytest.approx(te, rel=0.01)
+    assert len(errs) >= 15 and max(abs(x) for x in errs) < 0.02, errs
+
+
+def test_irregular_pulse_train_has_no_phase():
+    """Pulses at intervals jittered by +-20 %: no hit can be predicted, nothing is published."""
+    rng = np.random.default_rng(5)
+    onsets = 1.0 + np.cumsum(4.3 * rng.uniform(0.8, 1.2, 30))
+    est, t_end = run(pulse_record(onsets, 0.5, 0.43, 120.0), 5.0, 0.0)
+    assert est.phase(t_end) is None

@@ -1,19 +1,19 @@
 """The sea-state estimator on the plant's simulated IMU (pure, no DDS): pulse-sea phase, calm water."""
-import math
+import pytest
 
-from pwc_sim_ros.evaluation.sea_estimator_batch import run_case
+from pwc_sim_ros.evaluation.sea_estimator_batch import phase_errors, run_case
 
 
-def test_pulse_head_sea_phase_is_within_a_tenth_of_a_period_of_the_true_hits():
-    """The tracker on the pulse of the former height scaling (3333 N, 1667 N m at Hs 1.2 m): the
-    slope-sized pulse (286 N, 795 N m in pitch, docs/plant.md "Pulse force") moves the IMU so little
-    that the tracker publishes 4 phases in 100 s, drifting to 0.13 of a period; the pulse scenarios
-    are truth-fed (docs/deviations.md)."""
-    r = run_case('pulse', 1.2, 6.0, 180.0, duration=100.0, record_phase=True,
-                 plant={'waves.pulse_scaling': 'height'})
-    errors = [((p + 0.5) % 1.0) - 0.5 for _t, p in r['phase_at_hits'] if p is not None]
-    assert len(errors) >= 8, r['phase_at_hits']          # published once the tracker holds 5 cycles
-    assert max(abs(e) for e in errors) <= 0.1, errors
+@pytest.mark.parametrize('gamma_deg', [180.0, 90.0], ids=['head', 'beam'])
+def test_pulse_sea_phase_is_within_a_tenth_of_a_period_of_the_true_hits(gamma_deg):
+    """The plant's default pulse (slope-sized: 286 N, 143 N m roll, 795 N m pitch at Hs 1.2 m,
+    T 6 s; docs/plant.md "Pulse force") through the simulated SBG Ellipse2-D: the onset tracker
+    publishes a phase from the first update (45 s of data) and every later hit starts within 0.1
+    of a period of r = 0."""
+    r = run_case('pulse', 1.2, 6.0, gamma_deg, duration=100.0, record_phase=True)
+    e = phase_errors(r)
+    assert e['published'] >= 8 and e['missed_after_first'] == 0, r['phase_at_hits']
+    assert e['phase_err_max_abs'] <= 0.1, e['phase_errors']
     # a pulse sea moves the craft little: no rough sea is read into it, so no period or direction
     assert r['wave_height'] < 0.15 and r.get('wave_period') is None
 

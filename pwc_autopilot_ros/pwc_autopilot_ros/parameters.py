@@ -401,6 +401,19 @@ _ESTIMATOR_ROWS: Dict[str, _Row] = {
     'hit_lead': (None, 'a hit starts this fraction of the encounter period before the peak upward load the '
                  'tracker locks to (thesis sec. 5.4.3: the hit window is the first 0.1 of the period)', '', 0.0,
                  0.5),
+    'pulse_search': (None, 'span of IMU samples the pulse-onset tracker searches (phase_cycles + 2 periods at '
+                     'phase_low_cut)', 's', 10.0, 600.0),
+    'pulse_threshold': (None, 'candidate onset: a two-sample jump of a_up at least this fraction of the largest',
+                        '', 0.1, 1.0),
+    'pulse_lag_ratio': (None, 'encounter period: the shortest lag whose onset autocorrelation is within this '
+                        'fraction of the largest', '', 0.3, 1.0),
+    'pulse_max_residual': (None, 'rms residual of the onsets from the fitted line above which the pulse train is '
+                           'irregular (0.2 of the 0.1-period tolerance of a hit)', 'period', 0.001, 0.5),
+    'pulse_max_height_cv': (None, 'onset jump std / mean above which the pulse train is irregular', '', 0.01, 2.0),
+    'pulse_min_sharpness': (None, 'an onset is a step: its jump over the rms jerk within 0.3 s around it (a '
+                            'sine gives ~2)', '', 1.0, 100.0),
+    'pulse_min_jump': (None, 'smallest onset step of a_up (13 x the Ellipse2-D two-sample noise at 50 Hz, 3.9e-3 m/s^2)', 'm/s^2',
+                       0.0, 10.0),
     'phase_max_age': (None, 'phase extrapolated at most this long past the last IMU sample', 's', 0.1, 30.0),
     'max_gap': (None, 'a larger gap between IMU samples restarts the analysis window', 's', 0.05, 10.0),
     'hold_time': (None, 'estimate held this long after the IMU stops, then stale (nothing published)', 's',

@@ -92,6 +92,13 @@ class SeaEstimatorParams:
     hit_lead: float = 0.05               # hit_lead: a hit starts this fraction of the encounter period before the
     #                                      peak of the upward load the tracker locks to (thesis 5.4.3: the hit
     #                                      window is the first 0.1 of the period, its centroid 0.05 in) [-]
+    pulse_search: float = 100.0          # pulse_search: span of the pulse-onset search [s], [10, 600]
+    pulse_threshold: float = 0.6         # pulse_threshold: candidate onset jump, fraction of the largest [-]
+    pulse_lag_ratio: float = 0.8         # pulse_lag_ratio: onset autocorrelation at T_e / its largest [-]
+    pulse_max_residual: float = 0.02     # pulse_max_residual: rms onset residual of the line fit [period]
+    pulse_max_height_cv: float = 0.3     # pulse_max_height_cv: onset jump std / mean to publish [-]
+    pulse_min_sharpness: float = 3.0     # pulse_min_sharpness: onset jump / rms jerk within 0.3 s of it [-]
+    pulse_min_jump: float = 0.05         # pulse_min_jump: smallest onset step of a_up [m/s^2]
     phase_max_age: float = 2.0           # phase_max_age: phase extrapolated at most this past the last sample [s]
     max_gap: float = 0.5                 # max_gap: a larger gap between samples restarts the window [s]
     hold_time: float = 10.0              # hold_time: estimate held this long after the input stops, then stale [s]
@@ -299,6 +306,7 @@ class SeaStateEstimator:
     def _series(self):
         p = self.params
         arr = np.asarray(self._imu, dtype=float)
+        self._raw = arr
         t = arr[:, 0]
         dt_med = float(np.median(np.diff(t)))
         fs_in = 1.0 / dt_med
@@ -456,6 +464,8 @@ class SeaStateEstimator:
         """Band-pass + per-cycle demodulation phase-locked fit over the last phase_cycles periods (module docstring, 6)."""
         p = self.params
         self._phase_model = None
+        if self._track_pulse(est):
+            return
         te = TWO_PI / we_p
         n_fit = int(p.phase_cycles * te * fs)
         n_edge = int(1.5 * te * fs)
@@ -508,6 +518,108 @@ class SeaStateEstimator:
         est.encounter_period = TWO_PI / w_fit
         est.phase_ok = True
         est.phase_reason = 'regular'
+
+    def _track_pulse(self, est: SeaEstimate) -> bool:
+        """Pulse-train onset tracker on the raw IMU series (module docstring, 7); True: it holds a phase."""
+        p = self.params
+        raw = getattr(self, '_raw', None)
+        if raw is None or len(raw) < 10:
+            return False
+        t_all = raw[:, 0]
+        sel = t_all >= t_all[-1] - p.pulse_search
+        t, a = t_all[sel], raw[sel, 1]
+        if len(t) < 10:
+            return False
+        dt = float(np.median(np.diff(t)))
+        tu = np.arange(t[0], t[-1] + 0.5 * dt, dt)
+        au = np.interp(tu, t, a)
+        jerk = np.diff(au)                                   # step per sample [m/s^2]
+        jump = jerk[:-1] + jerk[1:]                          # step over two samples: a step's whole jump
+        t_min = 1.0 / p.high_cut                             # shortest encounter period tracked [s]
+        t_max = 1.0 / p.phase_low_cut                        # longest [s]
+        if tu[-1] - tu[0] < 2.0 * t_min:
+            return False
+        idx, props = signal.find_peaks(jump, height=0.0, distance=max(1, int(0.5 * t_min / dt)))
+        if len(idx) < 3:
+            est.phase_reason = 'no pulse train'
+            return False
+        h = props['peak_heights']
+        keep = h >= p.pulse_threshold * float(np.max(h))
+        idx = idx[keep]
+        if len(idx) < 3:
+            est.phase_reason = 'no pulse train'
+            return False
+        # onset: centroid of the two-sample jump; jerk[i] = au[i+1] - au[i] sits at tu[i], where the
+        # interval averaged by sample i+1 begins (a step at tu[i] + x, 0 < x <= dt, splits (dt - x) : x)
+        j0, j1 = np.maximum(jerk[idx], 0.0), np.maximum(jerk[idx + 1], 0.0)
+        tk = (j0 * tu[idx] + j1 * tu[idx + 1]) / np.maximum(j0 + j1, 1e-300)
+        hk = j0 + j1                                          # the step of a_up [m/s^2]
+        # encounter period: the shortest lag at which the onsets' height-weighted autocorrelation is
+        # within pulse_lag_ratio of its largest (the hits repeat at T_e and its multiples; the
+        # craft's own ringing after a hit correlates with the hit only at fractions of T_e)
+        ii, jj = np.triu_indices(len(tk), 1)
+        lag = tk[jj] - tk[ii]
+        m = (lag >= t_min) & (lag <= t_max)
+        if np.count_nonzero(m) < 2:
+            est.phase_reason = 'no pulse train'
+            return False
+        lag, wgt = lag[m], (hk[ii] * hk[jj])[m]
+        o = np.argsort(lag)
+        lag, wgt = lag[o], wgt[o]
+        tol = 2.0 * dt + 0.02 * lag                          # onset timing and slow period change [s]
+        cw = np.r_[0.0, np.cumsum(wgt)]
+        score = cw[np.searchsorted(lag, lag + tol, 'right')] - cw[np.searchsorted(lag, lag - tol, 'left')]
+        k0 = int(np.argmax(score >= p.pulse_lag_ratio * float(np.max(score))))
+        near = np.abs(lag - lag[k0]) <= tol[k0]
+        k0 = int(np.nonzero(near)[0][int(np.argmax(score[near]))])     # the best lag of that cluster
+        near = np.abs(lag - lag[k0]) <= tol[k0]
+        te = float(np.sum(lag[near] * wgt[near]) / np.sum(wgt[near]))
+        # the strongest onset of each cycle, walking back from the strongest of the last period, each
+        # one searched within a quarter period of where the one after it says (follows a slow drift)
+        k = int(np.argmax(np.where(tk >= tk[-1] - te, hk, -1.0)))
+        chain = [k]
+        for _ in range(max(2, int(p.phase_cycles))):
+            near = np.nonzero(np.abs(tk - (tk[k] - te)) <= 0.25 * te)[0]
+            if len(near) == 0:
+                est.phase_reason = 'pulse train incomplete'
+                return False
+            k_new = int(near[int(np.argmax(hk[near]))])
+            te = float(tk[k] - tk[k_new])
+            k = k_new
+            chain.append(k)
+        sel_k = np.array(chain[::-1])
+        nn = np.arange(len(sel_k), dtype=float)
+        tt, hh = tk[sel_k], hk[sel_k]
+        coef = np.polyfit(nn, tt, 1)                          # t_n = t_0 + n T_e
+        te_fit = float(coef[0])
+        resid = tt - np.polyval(coef, nn)
+        res_cyc = float(np.sqrt(np.mean(resid ** 2))) / te_fit
+        height_cv = float(np.std(hh) / max(np.mean(hh), 1e-12))
+        # each onset a step: its jump over the rms jerk within 0.3 s around it (the jump's samples out)
+        w = max(2, int(round(0.3 / dt)))
+        sharp = []
+        for i in idx[sel_k]:
+            ring = np.r_[jerk[max(0, i - w):max(0, i - 1)], jerk[i + 3:i + 3 + w]]
+            sharp.append(float(jump[i]) /
+                         max(float(np.sqrt(np.mean(ring ** 2))) if len(ring) else 0.0, 1e-12))
+        est.phase_residual = TWO_PI * res_cyc
+        est.envelope_cv = height_cv
+        if float(np.min(hh)) < p.pulse_min_jump:
+            est.phase_reason = 'pulse too small'
+            return False
+        if min(sharp) < p.pulse_min_sharpness:
+            est.phase_reason = 'no pulse train'
+            return False
+        if (res_cyc > p.pulse_max_residual or height_cv > p.pulse_max_height_cv
+                or not t_min <= te_fit <= t_max):
+            est.phase_reason = 'pulse train irregular'
+            return False
+        w_fit = TWO_PI / te_fit
+        self._phase_model = (w_fit, -w_fit * float(np.polyval(coef, nn[-1])))
+        est.encounter_period = te_fit
+        est.phase_ok = True
+        est.phase_reason = 'pulse train'
+        return True
 
     def diagnostics(self, now: float) -> dict:
         """Key values for /diagnostics (uncertainties included)."""

@@ -2,6 +2,8 @@
 
     python -m pwc_sim_ros.evaluation.sea_estimator_batch [--duration 120] [--speed 5]
         [--heights 0.6 1.2 2.0] [--periods 4 6.5 9] [--out out/sea_estimator]
+    python -m pwc_sim_ros.evaluation.sea_estimator_batch --pulse [--heights 0.8 1.5] [--periods 5 8]
+        [--headings head beam]
 
 Each case: the plant (SimulatedCraft, the plant node's physics) in an irregular JONSWAP sea
 (waves.model irregular), held on a straight course at ``speed`` by the project's surge and
@@ -14,6 +16,10 @@ gamma = beta - psi): head 180, bow 135, beam 90, quartering 45, following 0 deg.
 estimator's window: what a perfect buoy riding with the craft would have measured (over 100 s
 the sea met is itself a sample; a following sea met at a long encounter period is a small one).
 Prints a markdown table and one JSON summary line; writes OUT/table.md and OUT/results.json.
+
+``--pulse``: the plant's pulse sea (waves.model pulse, its default slope scaling) instead; each
+row is the published phase at every true hit's start (``phase_errors``: 0 is on time), the
+first hit it was published at, and how many of the hits after that had none.
 """
 from __future__ import annotations
 
@@ -126,6 +132,54 @@ def errors(r: dict) -> dict:
     return out
 
 
+def phase_errors(r: dict) -> dict:
+    """The published phase at the true hits of a run_case(record_phase=True) result: errors in
+    periods (published r wrapped to [-0.5, 0.5); a hit starts at r = 0), the time of the first
+    published one and the hits after it without a phase."""
+    hits = r['phase_at_hits']
+    first = next((i for i, (_t, ph) in enumerate(hits) if ph is not None), None)
+    errs = [((ph + 0.5) % 1.0) - 0.5 for _t, ph in hits if ph is not None]
+    return {'phase_errors': errs, 'hits': len(hits), 'published': len(errs),
+            'first_published_t': None if first is None else hits[first][0],
+            'missed_after_first': 0 if first is None else sum(1 for _t, ph in hits[first:] if ph is None),
+            'phase_err_max_abs': max((abs(e) for e in errs), default=None),
+            'phase_err_mean': sum(errs) / len(errs) if errs else None}
+
+
+def _pulse_main(a) -> int:
+    """--pulse: the phase error at the true hits, per heading x Hs x T."""
+    t0 = time.perf_counter()
+    rows = []
+    lines = ['| heading | Hs [m] | T [s] | T_e [s] | hits | published | first at [s] | missed after | '
+             'max abs err [period] | mean err [period] |', '|---|---|---|---|---|---|---|---|---|---|']
+    for name in a.headings:
+        for hs in a.heights:
+            for tp in a.periods:
+                r = run_case('pulse', hs, tp, HEADINGS[name], a.duration, a.speed, a.seed, record_phase=True)
+                r['heading'] = name
+                r.update(phase_errors(r))
+                rows.append(r)
+                te = _fmt(r.get('encounter_period'), '.2f')
+                line = (f'| {name} | {hs:.1f} | {tp:.1f} | {te} | {r["hits"]} | {r["published"]} | '
+                        f'{_fmt(r["first_published_t"], ".1f")} | {r["missed_after_first"]} | '
+                        f'{_fmt(r["phase_err_max_abs"], ".3f")} | {_fmt(r["phase_err_mean"], "+.3f")} |')
+                lines.append(line)
+                print(line, flush=True)
+    summary = {'cases': len(rows), 'published': sum(1 for r in rows if r['published']),
+               'within_0.1_period': sum(1 for r in rows if r['published'] and r['phase_err_max_abs'] <= 0.1),
+               'phase_err_max_abs': max((r['phase_err_max_abs'] for r in rows if r['published']),
+                                        default=None),
+               'missed_after_first': sum(r['missed_after_first'] for r in rows),
+               'wall_time_s': round(time.perf_counter() - t0, 1)}
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / 'pulse_table.md').write_text('\n'.join(lines) + '\n')
+    (out / 'pulse_results.json').write_text(json.dumps({'summary': summary, 'rows': rows}, indent=1,
+                                                       default=str))
+    print(json.dumps(summary))
+    return 0
+
+
 def _fmt(x, spec):
     return '—' if x is None else format(x, spec)
 
@@ -142,7 +196,11 @@ def main(argv=None) -> int:
     ap.add_argument('--cases', nargs='*', default=None, metavar='HS:TP',
                     help='explicit (Hs, Tp) pairs instead of the heights x periods grid, e.g. 0.6:4 2:9')
     ap.add_argument('--out', default='out/sea_estimator')
+    ap.add_argument('--pulse', action='store_true',
+                    help="the plant's pulse sea: the published phase's error at the true hits")
     a = ap.parse_args(argv)
+    if a.pulse:
+        return _pulse_main(a)
     t0 = time.perf_counter()
     rows = []
     lines = ['| heading | Hs [m] | Tp [s] | Hs est [m] | Hs err | Hs at CG [m] | err vs CG | Tp est [s] | Tp err | '
