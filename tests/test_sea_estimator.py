@@ -204,8 +204,8 @@ def pulse_record(onsets, step, pulse_length, duration, noise=2.75e-3, seed=0):
 
 
 def test_pulse_train_phase_is_locked_to_the_hit_onsets():
-    """A pulse sea's hits, 0.5 m/s^2 steps every 4.3 s (the slope-sized pulse of Hs 0.8-1.5 m is
-    0.3-0.8 m/s^2): the published phase is 0 at every true onset within 0.02 of a period."""
+    """A pulse sea's hits, 0.5 m/s^2 steps every 4.3 s (the slope-sized pulse of Hs 0.8-1.5 m,
+    T 8-5 s, is 0.3-1.5 m/s^2): the published phase is 0 at every true onset within 0.02 of a period."""
     te, t_first = 4.3, 1.234
     onsets = t_first + te * np.arange(30)
     est = SeaStateEstimator(PARAMS)
