@@ -44,6 +44,7 @@ import os
 import signal
 import sys
 import time
+import traceback
 from typing import Callable, Dict, Iterable, Optional, Sequence
 
 from .params import CrossParameterError, ParamSpec, ParameterError
@@ -527,8 +528,18 @@ def add_shutdown_hook(hook: Callable[[], None]) -> None:
         _shutdown_hooks.append(hook)
 
 
+def _hook_name(hook) -> str:
+    """What a shutdown hook is called in the log: its qualified name ('Node.stop'), else repr."""
+    return getattr(hook, '__qualname__', None) or repr(hook)
+
+
 def _run_shutdown(node) -> None:
-    """The registered hooks (last first), then node.on_shutdown() and node.destroy_node()."""
+    """The registered hooks (last first), then node.on_shutdown() and node.destroy_node().
+
+    A hook that raises does not stop the others: its name and traceback go to stderr and
+    the remaining hooks still run, so that one faulty stop does not leave the other
+    threads inside rclpy when it shuts down.
+    """
     global _shutdown_hooks
     hooks = list(reversed(_shutdown_hooks or []))
     _shutdown_hooks = None
@@ -538,8 +549,9 @@ def _run_shutdown(node) -> None:
     for hook in hooks:
         try:
             hook()
-        except Exception:
-            pass
+        except Exception:  # noqa: BLE001 - logged; the other hooks must still run
+            print(f'shutdown hook {_hook_name(hook)} raised:\n{traceback.format_exc()}',
+                  end='', file=sys.stderr, flush=True)
     if node is not None:
         try:
             node.destroy_node()
