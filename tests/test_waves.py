@@ -364,3 +364,34 @@ def test_single_craft_fast_path_agrees_with_batch_path():
         assert one.phase[0] == pytest.approx(two.phase[0], abs=1e-9)
         assert bool(one.hit[0]) == bool(two.hit[0])
     assert np.array_equal(one.hit_counts[0], two.hit_counts[0]) and one.hit_counts.sum() >= 4
+
+
+def test_single_craft_loads_equal_the_batch_loads_for_every_scaling_and_a_horizontal_push():
+    """Three craft in seas of their own: each alone in a one-craft PulseWaves (the plain-float
+    path) and all three in the Monte-Carlo's BatchPulseWaves (the vectorised pulse_loads) get
+    the same hits and the same six loads, the horizontal push included, to rounding."""
+    from pwc_sim_ros.evaluation.monte_carlo import BatchPulseWaves
+    seas = [dict(height=1.2, period=6.0, direction=0.3, scaling='slope'),
+            dict(height=0.8, period=4.5, direction=-1.9, scaling='height'),
+            dict(height=1.5, period=8.0, direction=2.8, scaling='constant')]
+    singles = [PulseWaves(1, horizontal_fraction=0.3, **s) for s in seas]
+    batch = BatchPulseWaves([PulseWaves(1, horizontal_fraction=0.3, **s) for s in seas])
+    eta, nu = np.zeros((3, 6)), np.zeros((3, 6))
+    hits = np.zeros(3, dtype=int)
+    largest_push = 0.0
+    for k in range(2000):
+        t = 0.02 * k
+        eta[:, 5] = [0.5 * math.sin(0.07 * t), math.pi - 0.3 * t / 40.0, 1.0 + 0.2 * math.cos(0.1 * t)]
+        nu[:, 0] = [4.0 + math.sin(0.3 * t), 2.0, 6.0 - 0.05 * t]
+        nu[:, 1] = [0.2, -0.3 * math.sin(0.2 * t), 0.0]
+        tau_batch = batch.update(t, eta, nu)
+        largest_push = max(largest_push, float(np.abs(tau_batch[:, :2]).max()))
+        for i, w in enumerate(singles):
+            tau_one = w.update(t, eta[i:i + 1], nu[i:i + 1])
+            assert tau_one[0] == pytest.approx(tau_batch[i], rel=1e-12, abs=1e-9), (t, i)
+            assert bool(w.hit[0]) == bool(batch.hit[i])
+            hits[i] += bool(w.hit[0])
+    assert np.all(hits > 20)                                   # every craft was hit repeatedly
+    assert largest_push > 50.0                                 # the horizontal push was exercised [N]
+    for i, w in enumerate(singles):
+        assert np.array_equal(w.hit_counts[0], batch.hit_counts[i])

@@ -128,18 +128,32 @@ class _WaveBase(WaveBookkeeping):
         self.direction = float(direction)
 
 
-def pulse_loads(hit, gamma, vertical_force, roll_moment, pitch_moment, horizontal_fraction) -> np.ndarray:
-    """Body loads (n, 6) [N, N m] of a pulse hit (PulseWaves docstring): Z = -V, K = K0 sin(gamma),
-    M = -M0 cos(gamma), and h V along the propagation direction, where ``hit`` (n,) is True; zero elsewhere.
-    ``vertical_force``, ``roll_moment``, ``pitch_moment``: scalars or (n,) [N, N m, N m]."""
-    on = np.where(hit, 1.0, 0.0)
+def pulse_load_terms(on, cos_gamma, sin_gamma, vertical_force, roll_moment, pitch_moment,
+                     horizontal_fraction):
+    """The five non-zero body loads (X, Y, Z, K, M) [N, N m] of a pulse hit (PulseWaves docstring):
+
+        X = h V cos(gamma),  Y = h V sin(gamma),  Z = -V,  K = K0 sin(gamma),  M = -M0 cos(gamma)
+
+    with V = on * vertical_force, ``on`` 1 during a hit and 0 otherwise. Plain arithmetic, so
+    the same function serves one craft in floats (PulseWaves' n = 1 path, where numpy's per-call
+    overhead dominates) and a batch in (n,) arrays (``pulse_loads``), and both give the same
+    loads to the bit.
+    """
     v = on * vertical_force
+    return (horizontal_fraction * v * cos_gamma, horizontal_fraction * v * sin_gamma, -v,
+            on * roll_moment * sin_gamma, -on * pitch_moment * cos_gamma)
+
+
+def pulse_loads(hit, gamma, vertical_force, roll_moment, pitch_moment, horizontal_fraction) -> np.ndarray:
+    """Body loads (n, 6) [N, N m] of a pulse hit (``pulse_load_terms``) where ``hit`` (n,) is True;
+    zero elsewhere. ``gamma`` (n,) [rad]; ``vertical_force``, ``roll_moment``, ``pitch_moment``:
+    scalars or (n,) [N, N m, N m]."""
+    on = np.where(hit, 1.0, 0.0)
     tau = np.zeros((len(on), 6))
-    tau[:, 0] = horizontal_fraction * v * np.cos(gamma)
-    tau[:, 1] = horizontal_fraction * v * np.sin(gamma)
-    tau[:, 2] = -v
-    tau[:, 3] = on * roll_moment * np.sin(gamma)
-    tau[:, 4] = -on * pitch_moment * np.cos(gamma)
+    terms = pulse_load_terms(on, np.cos(gamma), np.sin(gamma), vertical_force, roll_moment,
+                             pitch_moment, horizontal_fraction)
+    for j, load in enumerate(terms):
+        tau[:, j] = load
     return tau
 
 
@@ -248,7 +262,8 @@ class PulseWaves(_WaveBase):
 
     def _update_one(self, t: float, psi: float, u: float, v_sway: float) -> np.ndarray:
         """update() for one craft in plain floats (the plant's n = 1 step costs ~40 us; the
-        vectorised path alone cost ~85 us there). Same equations as the batch path."""
+        vectorised path alone cost ~85 us there). The loads are ``pulse_load_terms``, as the
+        batch path's; the encounter frequency is eq. 71 (corrected) with its cos/sin reused."""
         gamma = wrap_angle(self.direction - psi)
         self.angle_of_attack[0] = gamma
         w0 = self._omega0
@@ -263,12 +278,8 @@ class PulseWaves(_WaveBase):
             self.hit_counts[0, int(encounter_sector_index(gamma))] += int(phase.new_hits[0])
         tau = np.zeros((1, 6))
         if hit:
-            f = self.vertical_force
-            tau[0, 0] = self.horizontal_fraction * f * cg
-            tau[0, 1] = self.horizontal_fraction * f * sg
-            tau[0, 2] = -f
-            tau[0, 3] = self.roll_moment * sg
-            tau[0, 4] = -self.pitch_moment * cg
+            tau[0, :5] = pulse_load_terms(1.0, cg, sg, self.vertical_force, self.roll_moment,
+                                          self.pitch_moment, self.horizontal_fraction)
         return tau
 
     def elevation(self, t: float, north, east) -> np.ndarray:
