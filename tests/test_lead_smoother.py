@@ -6,6 +6,7 @@ the smoother is also the less noisy of the two. The reference generator lays a p
 lead's breadcrumbs from the smoothed fixes, in time order, and falls back to its moving mean
 when they stop coming.
 """
+import dataclasses
 import math
 
 import numpy as np
@@ -142,3 +143,30 @@ def test_generator_lays_a_position_only_leads_breadcrumbs_from_the_smoothed_fixe
     assert len(laid) > n_before
     assert np.any(np.abs(laid[n_before:, 1] - 5.0) < 1e-6)            # the estimate's mean again
     assert np.all(np.diff(laid[:, 0]) > 0.0)
+
+
+def test_smoothed_is_recomputed_only_when_a_step_is_recorded_or_the_lag_changes(monkeypatch):
+    """lead_ingest asks at every leash/lead publish (20 Hz) but the steps change with the fixes:
+    between two records the answer is the one already computed, and after a record, a
+    re-initialisation or a new lag it is that of a smoother that never answered before."""
+    rng = np.random.default_rng(3)
+    f = LeadFilter(LeadFilterParams())
+    inversions = []
+    real_inv = np.linalg.inv
+    monkeypatch.setattr(np.linalg, 'inv', lambda a: inversions.append(1) or real_inv(a))
+    answers = []
+    for k in range(30):
+        x, y = turning_lead(float(k))
+        f.update_position(float(k), x + rng.normal(0.0, FIX_SIGMA), y + rng.normal(0.0, FIX_SIGMA), COV)
+        before = len(inversions)
+        s = [f.smoothed() for _ in range(20)]                # twenty publishes per fix
+        if s[0] is not None:
+            assert len(inversions) - before <= len(f.smoother._steps)   # one recursion, not twenty
+            assert all(si == s[0] for si in s)
+            fresh = FixedLagSmoother(f.smoother.keep)
+            fresh._steps = f.smoother._steps
+            assert fresh.smoothed(f.params.smoother_lag) == s[0]
+            answers.append(s[0])
+    assert len(answers) >= 20 and len({a.t for a in answers}) == len(answers)   # a new answer per fix
+    f.params = dataclasses.replace(f.params, smoother_lag=2.0)    # a runtime set of the lag
+    assert f.smoothed().t > answers[-1].t

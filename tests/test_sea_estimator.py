@@ -231,3 +231,18 @@ def test_irregular_pulse_train_has_no_phase():
     onsets = 1.0 + np.cumsum(4.3 * rng.uniform(0.8, 1.2, 30))
     est, t_end = run(pulse_record(onsets, 0.5, 0.43, 120.0), 5.0, 0.0)
     assert est.phase(t_end) is None
+
+
+def test_the_estimators_decimation_is_scipys_decimate_to_the_bit():
+    """_series decimates with a filter designed once per factor (estimator.decimation_filter);
+    the spectra must see exactly what scipy.signal.decimate(ftype='iir', zero_phase=True) gives."""
+    from scipy import signal
+    from pwc_autopilot_ros.sea.estimator import decimation_filter
+    rng = np.random.default_rng(7)
+    for q in (2, 10, 20):
+        for n in (301, 5000):
+            x = np.cumsum(rng.normal(size=n))
+            y = signal.sosfiltfilt(decimation_filter(q), x)[::q]
+            assert np.array_equal(y, signal.decimate(x, q, ftype='iir', zero_phase=True)), (q, n)
+    decimation_filter(10)[0, 0] = 99.0                  # a caller's copy: the design is not changed
+    assert decimation_filter(10)[0, 0] != 99.0

@@ -43,14 +43,24 @@ class _Step(NamedTuple):
 
 
 class FixedLagSmoother:
-    """The filter's recent steps and the RTS recursion over them (module docstring)."""
+    """The filter's recent steps and the RTS recursion over them (module docstring).
+
+    ``smoothed(lag)`` is a function of the recorded steps and the lag alone, so its result is
+    kept until the next ``record`` / ``reset`` or another lag. The closed loop asks at every
+    leash/lead publish (20 Hz) while the steps change only with accepted updates (a 2 Hz fix
+    and its velocity); recomputing the recursion (a 4 x 4 inverse per step) at every ask was
+    about a sixth of the Monte-Carlo's time (README, Measured).
+    """
 
     def __init__(self, keep: float):
         self.keep = float(keep)           # history kept behind the newest step [s]
         self._steps: Deque[_Step] = collections.deque()
+        self._revision = 0                # bumped whenever _steps changes
+        self._memo = None                 # ((revision, lag), smoothed(lag)) of the last call
 
     def reset(self, t: float, x: np.ndarray, p: np.ndarray) -> None:
         """A (re-)initialised filter: nothing before it is smoothed across."""
+        self._revision += 1
         self._steps.clear()
         self._steps.append(_Step(t, None, None, None, x.copy(), p.copy()))
 
@@ -60,6 +70,7 @@ class FixedLagSmoother:
         if not self._steps:
             self.reset(t, x, p)
             return
+        self._revision += 1
         self._steps.append(_Step(t, x_pred.copy(), p_pred.copy(), transition.copy(), x.copy(), p.copy()))
         while len(self._steps) > 2 and self._steps[1].t < t - self.keep:
             self._steps.popleft()
@@ -67,6 +78,13 @@ class FixedLagSmoother:
     def smoothed(self, lag: float) -> Optional[SmoothedPosition]:
         """The smoothed position of the newest step at least ``lag`` [s] older than the newest
         step, or None while the history is shorter than the lag."""
+        key = (self._revision, lag)
+        if self._memo is None or self._memo[0] != key:
+            self._memo = (key, self._smooth(lag))
+        return self._memo[1]
+
+    def _smooth(self, lag: float) -> Optional[SmoothedPosition]:
+        """The RTS backward recursion of ``smoothed`` (module docstring)."""
         steps = self._steps
         if len(steps) < 2 or steps[-1].t - steps[0].t < lag:
             return None

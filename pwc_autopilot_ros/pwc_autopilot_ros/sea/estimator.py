@@ -57,6 +57,7 @@ restarts the analysis window.
 """
 from __future__ import annotations
 
+import functools
 import math
 from collections import deque
 from dataclasses import dataclass, field
@@ -67,6 +68,21 @@ from scipy import signal
 
 GRAVITY = 9.81                      # m/s^2 (pwc_msgs_py.encounter.GRAVITY)
 TWO_PI = 2.0 * math.pi
+
+
+def decimation_filter(q: int) -> np.ndarray:
+    """The anti-alias filter of a decimation by q, as second-order sections (a fresh copy): the
+    one scipy.signal.decimate(ftype='iir', zero_phase=True) designs at every call (8th-order
+    Chebyshev type I, 0.05 dB ripple, cut-off 0.8 of the decimated Nyquist frequency), to be
+    applied forward and backward with sosfiltfilt, keeping every q-th sample. Designed once per
+    q: the design (cheby1 + zpk2sos), three times per update, was a quarter of the estimator's
+    time."""
+    return _decimation_sos(int(q)).copy()
+
+
+@functools.lru_cache(maxsize=8)
+def _decimation_sos(q: int) -> np.ndarray:
+    return signal.cheby1(8, 0.05, 0.8 / q, output='sos')
 
 
 @dataclass(frozen=True)
@@ -315,7 +331,8 @@ class SeaStateEstimator:
         tu = np.arange(t[0], t[-1], 1.0 / fs_in)
         cols = [np.interp(tu, t, arr[:, i]) for i in (1, 2, 3)]
         if q > 1:
-            cols = [signal.decimate(c, q, ftype='iir', zero_phase=True) for c in cols]
+            sos = decimation_filter(q)
+            cols = [signal.sosfiltfilt(sos, c)[::q] for c in cols]
             tu = tu[::q][:len(cols[0])]
         return tu, cols, fs_in / q
 
