@@ -90,10 +90,10 @@ class CraftParameters:
     #                                      Fossen's low-speed models carry a linear term; 80 N s/m stops it in ~5 s)
     c_yaw: float = 0.0                   # c_psi [-], eq. 54 read as D_psi = c_psi rho/2 |r| (Table 3: -704; re-fitted: the
     #                                      fit keeps it at its bound 0, the quadratic yaw damping is the cross-flow's)
-    yaw_damping_per_speed: float = 107.13  # N_rU [N m s/rad per m/s], linear yaw damping N_rU*U_r*r, U_r = |(u_r, v_r)|
+    yaw_damping_per_speed: float = 109.5   # N_rU [N m s/rad per m/s], linear yaw damping N_rU*U_r*r, U_r = |(u_r, v_r)|
     #                                      (deviation, fitted to Table 4 with the surge and jet constants held)
-    yaw_damping_linear: float = 10.0     # N_r0 [N m s/rad], linear yaw damping floor at rest (deviation; the fit sits on
-    #                                      its lower bound 10, some linear damping at rest; the fit alone drives it to 0)
+    yaw_damping_linear: float = 1.0      # N_r0 [N m s/rad], linear yaw damping floor at rest (deviation; the fit sits on
+    #                                      its lower bound 1, some linear damping at rest; the fit alone drives it to 0)
     c_sway: float = -400.0               # c_sway [-], quadratic, Table 3
     c_heave: float = -400.0              # c_heave [-], quadratic, Table 3
     c_roll: float = -400.0               # c_roll [-], quadratic, Table 3

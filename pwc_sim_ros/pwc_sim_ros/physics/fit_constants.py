@@ -29,7 +29,7 @@ from pwc_sim_ros.physics.identification import NOMOTO_TARGETS, SURGE_TARGETS, id
 
 FREE = ('c_surge', 'jet_v2_011', 'jet_v2_022', 'jet_v2_032', 'jet_thrust_gain',
         'yaw_damping_per_speed', 'yaw_damping_linear', 'c_yaw')
-LOWER = (-5000.0, 2.6, 4.1, 6.1, 0.5, 0.0, 10.0, -2000.0)   # N_r0 >= 10: some yaw damping at rest
+LOWER = (-5000.0, 2.6, 4.1, 6.1, 0.5, 0.0, 1.0, -2000.0)    # N_r0 >= 1: some linear yaw damping at rest
 UPPER = (-50.0, 40.0, 50.0, 60.0, 200.0, 1000.0, 500.0, 0.0)
 KNOT_THROTTLES = (0.11, 0.22, 0.32)
 
