@@ -64,7 +64,16 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional
 
 import numpy as np
-from scipy import signal
+
+
+def _signal():
+    """scipy.signal, imported on first use rather than with this module: every autopilot node
+    imports this module for SeaEstimatorParams (pwc_autopilot_ros.parameters), and only the
+    estimator itself needs scipy.signal (about 1 s of CPU to import, more on a loaded machine).
+    SeaStateEstimator() imports it when it is built, so a node pays for it at start-up, never
+    in the middle of a control tick."""
+    from scipy import signal
+    return signal
 
 GRAVITY = 9.81                      # m/s^2 (pwc_msgs_py.encounter.GRAVITY)
 TWO_PI = 2.0 * math.pi
@@ -206,6 +215,7 @@ class SeaStateEstimator:
                'imu_gap', 'odom_nonfinite', 'odom_stamp_backwards')
 
     def __init__(self, params: SeaEstimatorParams = SeaEstimatorParams()):
+        _signal()                   # import scipy.signal now (node start-up), not at the first analysis
         self.params = params
         self.rejected: Dict[str, int] = {r: 0 for r in self.REASONS}
         self._imu = deque()         # (t, a_up, slope_e, slope_n)
@@ -320,6 +330,7 @@ class SeaStateEstimator:
 
     # -- analysis ------------------------------------------------------------------------
     def _series(self):
+        signal = _signal()
         p = self.params
         arr = np.asarray(self._imu, dtype=float)
         self._raw = arr
@@ -337,6 +348,7 @@ class SeaStateEstimator:
         return tu, cols, fs_in / q
 
     def _analyse(self, now: float) -> SeaEstimate:
+        signal = _signal()
         p = self.params
         t, (a_up, s_e, s_n), fs = self._series()
         est = SeaEstimate(now)
@@ -436,6 +448,7 @@ class SeaStateEstimator:
         """The wave's heave [m] from the vertical acceleration: double integration in the frequency
         domain, Z = A / (-omega^2 H(omega)) between low_cut and high_cut (cosine-tapered over the
         lowest and highest 20 % of the band), over the whole window (Tukey-tapered, 10 %)."""
+        signal = _signal()
         p = self.params
         n = len(a_up)
         x = signal.detrend(a_up) * signal.windows.tukey(n, 0.1)
@@ -479,6 +492,7 @@ class SeaStateEstimator:
 
     def _track_phase(self, t, a_up, fs, we_p, est: SeaEstimate) -> None:
         """Band-pass + per-cycle demodulation phase-locked fit over the last phase_cycles periods (module docstring, 6)."""
+        signal = _signal()
         p = self.params
         self._phase_model = None
         if self._track_pulse(est):
