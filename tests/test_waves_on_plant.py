@@ -19,6 +19,7 @@ from pwc_sim_ros.physics.plant_model import PlantModel
 from pwc_sim_ros.physics.waves import IrregularWaves, wave_spectrum
 
 DT = 0.01
+FULL_STEER = math.radians(24.0)   # the nozzle's travel (ActuatorParameters.steer_limit)
 CALM_SPEED = 5.0      # [m/s], the throttle below is eq. 53 = eq. 55 at this speed
 
 
@@ -51,13 +52,19 @@ def test_irregular_head_sea_leaves_the_craft_most_of_its_calm_water_speed(peak_p
     plant = PlantModel(1, craft=craft, disturbances=[IrregularWaves(1, 2.0, peak_period, 0.0, seed=0)])
     plant.reset(eta=[0, 0, 0, 0, 0, heading], nu=[CALM_SPEED, 0, 0, 0, 0, 0], throttle=thr)
     duration = 90.0
-    u = []
+    u, off = [], []
     for _ in range(int(duration / DT)):
-        plant.step(thr, 0.0, DT)
+        # the heading is held (a PD on the NED heading error: the craft has no directional stability of
+        # its own, open loop the waves' sway and roll turn it off the head sea within a minute)
+        err = math.remainder(heading - plant.eta[0, 5], 2.0 * math.pi)
+        steer = min(max(1.5 * err - 0.3 * plant.nu[0, 5], -FULL_STEER), FULL_STEER)
+        plant.step(thr, steer, DT)
         u.append(plant.nu[0, 0])
+        off.append(abs(err))
     print(f'Tp {peak_period}: made good {made_good(plant, heading, duration):.2f} m/s, '
           f'mean u {np.mean(u):.2f}, min u {np.min(u):.2f}')
     assert not plant.capsized[0]
+    assert math.degrees(np.mean(off)) < 10.0                       # it stayed a head sea
     assert 0.5 * CALM_SPEED <= made_good(plant, heading, duration) <= 1.01 * CALM_SPEED
     assert min(u) > 0.0                               # never driven astern
 

@@ -91,7 +91,7 @@ def decimation_filter(q: int) -> np.ndarray:
 
 @functools.lru_cache(maxsize=8)
 def _decimation_sos(q: int) -> np.ndarray:
-    return signal.cheby1(8, 0.05, 0.8 / q, output='sos')
+    return _signal().cheby1(8, 0.05, 0.8 / q, output='sos')
 
 
 @dataclass(frozen=True)
@@ -570,7 +570,7 @@ class SeaStateEstimator:
         t_max = 1.0 / p.phase_low_cut                        # longest [s]
         if tu[-1] - tu[0] < 2.0 * t_min:
             return False
-        idx, props = signal.find_peaks(jump, height=0.0, distance=max(1, int(0.5 * t_min / dt)))
+        idx, props = _signal().find_peaks(jump, height=0.0, distance=max(1, int(0.5 * t_min / dt)))
         if len(idx) < 3:
             est.phase_reason = 'no pulse train'
             return False
