@@ -100,7 +100,7 @@ class CraftParameters:
     c_pitch: float = -400.0              # c_pitch [-], quadratic, Table 3
     sway_damping_linear: float = 3000.0  # [N s/m], linear sway damping (deviation, hull lateral resistance)
     heave_damping_linear: float = 1500.0  # [N s/m], linear heave damping (deviation, zeta ~ 0.2)
-    roll_damping_linear: float = 40.0     # [N m s/rad], linear roll damping (deviation, zeta ~ 0.06)
+    roll_damping_linear: float = 40.0     # [N m s/rad], linear roll damping (deviation, zeta 0.047 with K_pdot; 0.06 with eq. 48)
     pitch_damping_linear: float = 300.0   # [N m s/rad], linear pitch damping (deviation, zeta ~ 0.1)
     # --- cross-flow drag (Fossen 2021 sec. 6.4; derivation in crossflow.py, not in the thesis) -------
     crossflow_rho: float = 1025.0        # rho [kg/m^3], sea water (hydrostatics.RHO_SEA_WATER), SI strip integral
