@@ -22,3 +22,4 @@
     authority_scheduling: true
     authority_ratio_min: 0.5
     authority_ratio_max: 8.0
+    max_lateral_accel: 5.0  # [m/s^2]

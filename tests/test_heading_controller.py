@@ -141,3 +141,19 @@ def test_gains_divided_by_the_jets_steering_authority():
     off = _step(HeadingController(HeadingControllerParams(authority_scheduling=False)), 0.0, D(10), 0.0,
                 u=3.0, throttle=1.0)
     assert off.gains.kp == pytest.approx(base.gains.kp)
+
+
+def test_nozzle_limited_so_a_steady_turn_stays_below_the_lateral_acceleration():
+    """Heel in turns: at cruise (5 m/s, the throttle that holds it) the whole 24 deg stays; at 6 m/s
+    and full throttle (K_eff = K(6) x 3.1) the nozzle is held to a_max / (u K_eff), a turn of at most
+    5 m/s^2 of u r; the contract's limit is never exceeded either way."""
+    from pwc_autopilot_ros.control.pole_placement import steady_state_throttle
+    cruise = _step(HeadingController(), 0.0, D(90), 0.0, u=5.0, throttle=steady_state_throttle(5.0))
+    assert cruise.steer == pytest.approx(LIMIT)
+    fast = _step(HeadingController(), 0.0, D(90), 0.0, u=6.0, throttle=1.0)
+    k_eff = nomoto_at(6.0)[0] * fast.authority_ratio
+    assert fast.steer == pytest.approx(5.0 / (6.0 * k_eff)) and fast.steer < 0.3 * LIMIT
+    assert 6.0 * k_eff * fast.steer == pytest.approx(5.0)
+    off = _step(HeadingController(HeadingControllerParams(max_lateral_accel=50.0)), 0.0, D(90), 0.0, u=6.0,
+                throttle=1.0)
+    assert off.steer == pytest.approx(LIMIT)

@@ -358,6 +358,8 @@ _HEADING_ROWS: Dict[str, _Row] = {
                              'the speed (pwc/cmd/throttle; a jet steers by its momentum)', '', None, None),
     'authority_ratio_min': (None, 'lower clamp of the steering-authority ratio', '', 0.05, 1.0),
     'authority_ratio_max': (None, 'upper clamp of the steering-authority ratio', '', 1.0, 50.0),
+    'max_lateral_accel': (None, 'nozzle limited so a steady turn stays below this u r (heel in turns)', 'm/s^2',
+                          0.5, 50.0),
 }
 HEADING_CONTROLLER_PARAMS: Tuple[ParamSpec, ...] = datum_specs() + (
     _node_rate(20.0, 'pwc/cmd/steer'),

@@ -24,6 +24,14 @@ Differences from the thesis (docs/deviations.md):
   divided by that ratio, clamped to [``authority_ratio_min``, ``authority_ratio_max``]. Without
   it the loop, tuned for K(u), limit-cycles at full steer when the throttle is high and the
   speed low (measured on the plant: +-24 deg at about 1 Hz, yaw rates to 110 deg/s).
+- Heel limit (``max_lateral_accel``): the nozzle angle is also limited to
+  a_max / (|u| K_eff), K_eff = K(u) times the authority ratio above, so that a steady turn's
+  lateral acceleration u r = u K_eff s stays below a_max. An unmanned craft heels outward in a
+  turn (the hull's lateral force acts below G: m g GM_T phi = z_h (m + X_udot) u r, about 11 deg
+  quasi-static at 5 m/s^2, docs/plant.md "Heel in turns") and rings after it; at full throttle and
+  6 m/s a full-steer turn heeled the demo's craft to 25 deg (the scenarios' limit is 22.4 deg,
+  0.7 of the angle of maximum GZ). At cruise (5 m/s, Table 5 throttle) the default 5 m/s^2 leaves
+  the whole 24 deg.
 - Anti-windup: conditional integration (only inside ``integral_zone_deg``, not
   while saturated in the direction of the error, not while the jet is
   ventilated), and the integral's contribution is clamped to
@@ -41,7 +49,7 @@ from typing import Optional
 
 from pwc_msgs_py.frames import heading_error, is_fresh
 
-from pwc_autopilot_ros.control.pole_placement import (NOMOTO_TABLE, PidGains, scheduled_heading_gains,
+from pwc_autopilot_ros.control.pole_placement import (NOMOTO_TABLE, PidGains, nomoto_at, scheduled_heading_gains,
                                                       steady_state_throttle)
 from pwc_autopilot_ros.control.scheduled import ScheduledController
 
@@ -73,6 +81,9 @@ class HeadingControllerParams:
     authority_scheduling: bool = True  # authority_scheduling: divide the gains by throttle / x_ss(u) (docstring)
     authority_ratio_min: float = 0.5   # authority_ratio_min: lower clamp of that ratio [-], range [0.05, 1]
     authority_ratio_max: float = 8.0   # authority_ratio_max: upper clamp of that ratio [-], range [1, 50]
+    max_lateral_accel: float = 5.0     # max_lateral_accel: steady-turn u r the nozzle is limited to [m/s^2]
+    #                                    (0.51 g: 11 deg of quasi-static heel, half the 22.4 deg roll limit
+    #                                    left for the ring-up), range [0.5, 50]
 
     @property
     def steer_limit(self) -> float:
@@ -139,6 +150,10 @@ class HeadingController(ScheduledController):
         if a != 1.0:
             g = PidGains(g.kp / a, g.ki / a, g.kd / a)
         limit = p.steer_limit
+        speed = abs(surge_speed)
+        if speed > 0.5:
+            k_eff = nomoto_at(min(max(speed, NOMOTO_TABLE[0][0]), NOMOTO_TABLE[-1][0]))[0] * a
+            limit = min(limit, p.max_lateral_accel / (speed * k_eff))
         unsat_wo_i = g.kp * e - g.kd * yaw_rate
         # conditional integration (anti-windup)
         if self._last_t is not None and not ventilated and g.ki > 0.0:
