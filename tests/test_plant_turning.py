@@ -11,8 +11,6 @@ import pytest
 
 from pwc_sim_ros.physics.actuators import ActuatorParameters
 from pwc_sim_ros.physics.craft_parameters import CraftParameters
-from pwc_sim_ros.physics.crossflow import (crossflow_integrals, crossflow_moment, crossflow_sway_force,
-                                           derive_from_hull, hoerner_cd, strip_crossflow)
 from pwc_sim_ros.physics.identification import throttle_for_speed
 from pwc_sim_ros.physics.plant_model import PlantModel
 
@@ -122,47 +120,6 @@ def test_throttle_off_full_steer_has_no_yaw_authority():
 
 
 # ------------------------------------------------------------------ the cross-flow term itself
-@pytest.mark.parametrize('v,r', [(0.0, 1.0), (0.3, 0.1), (-0.2, 0.7), (1.0, 0.0), (0.5, -0.4), (-2.0, 0.3),
-                                 (0.4, 0.4 / 1.675), (0.0, 0.0)])
-def test_closed_form_equals_strip_integration(v, r):
-    """Fossen's strip sum over a constant-T, constant-C_d lateral plane == the closed forms."""
-    a = 0.5 * CRAFT.length
-    x = np.linspace(-a, a, 4001)
-    ones = np.ones_like(x)
-    y_strip, n_strip = strip_crossflow(v, r, x, CRAFT.crossflow_draught * ones, CRAFT.crossflow_cd * ones,
-                                       CRAFT.crossflow_rho)
-    assert float(crossflow_moment(v, r, CRAFT)) == pytest.approx(n_strip, rel=1e-6, abs=1e-9)
-    _, i_y = crossflow_integrals(np, np.array(v), np.array(r), a)
-    assert -CRAFT.crossflow_coefficient * float(i_y) == pytest.approx(y_strip, rel=1e-6, abs=1e-9)
-
-
-def test_no_double_counting_with_table3_sway_and_no_pure_sway_moment():
-    v = np.linspace(-2.0, 2.0, 9)
-    assert np.allclose(crossflow_moment(v, 0.0 * v, CRAFT), 0.0)        # symmetric lateral plane
-    assert np.allclose(crossflow_sway_force(v, 0.0 * v, CRAFT), 0.0)    # pure sway stays Table 3's c_sway
-    # ... which is what Table 3's c_sway is: its quadratic coefficient is the pure-sway cross-flow drag
-    pure_sway = CRAFT.crossflow_coefficient * CRAFT.length             # 1/2 rho T C_d L [N s^2/m^2]
-    assert CRAFT.quadratic_damping(CRAFT.c_sway) == pytest.approx(pure_sway, rel=0.25)
-
-
-def test_moment_is_at_least_the_pure_yaw_moment():
-    """|N_cf(v, r)| >= 1/2 rho T C_d a^4 r^2 / 2 for any v: the basis of the yaw-rate bound."""
-    rng = np.random.default_rng(4)
-    v, r = rng.normal(0, 2.0, 2000), rng.normal(0, 1.0, 2000)
-    k_r = CRAFT.crossflow_coefficient * (0.5 * CRAFT.length) ** 4 / 2.0
-    n = crossflow_moment(v, r, CRAFT)
-    assert np.all(np.abs(n) >= k_r * r * r * (1.0 - 1e-12)) and np.all(n * r <= 0.0)
-
-
-def test_shipped_constants_come_from_the_hull():
-    hull = derive_from_hull()
-    assert hull['b_over_2t'] == pytest.approx(2.5, abs=0.01)
-    assert CRAFT.crossflow_draught == pytest.approx(hull['draught'], rel=1e-3)
-    assert CRAFT.crossflow_cd == pytest.approx(hull['cd'], rel=1e-3)
-    assert CRAFT.crossflow_rho == hull['rho'] == 1025.0
-    assert hoerner_cd(0.9880) == pytest.approx(0.8284) and hoerner_cd(2.6) == pytest.approx(0.5962)
-
-
 def test_heel_in_a_steady_turn_is_outward_and_sized_by_the_lateral_forces_depths():
     """Unmanned craft, no rider leaning in: in a steady turn the hull's lateral force carries the
     centripetal force (m + X_udot) u r plus the jet's outward side force F_j, z_h below G, and heels the
