@@ -209,15 +209,21 @@ def test_single_and_batch_paths_agree():
         assert np.allclose(batch.nu[i], p.nu[0], atol=1e-9, rtol=1e-9)
 
 
+def _random_states(rng, n, eta_sigma, nu_sigma):
+    """n random (eta, nu) around a craft at 4 m/s (normal draws, sigmas in the state's units)."""
+    eta = rng.normal(0, eta_sigma, (n, 6))
+    nu = rng.normal(0, nu_sigma, (n, 6))
+    nu[:, 0] += 4.0
+    return eta, nu
+
+
 def test_hot_path_matches_matrix_form():
     """plant_model._derivative == eq. 75 built from the matrices of hydrodynamics.py."""
     craft = CraftParameters()
     k = _Constants(craft)
     rng = np.random.default_rng(0)
     n = 5
-    eta = rng.normal(0, 0.3, (n, 6))
-    nu = rng.normal(0, 1.0, (n, 6))
-    nu[:, 0] += 4.0
+    eta, nu = _random_states(rng, n, 0.3, 1.0)
     cur = rng.normal(0, 0.5, (n, 2))
     tau = rng.normal(0, 100, (n, 6))
     thrust_gain, v2 = np.zeros(n), np.zeros(n)        # jet off: tau is the whole input
@@ -247,9 +253,7 @@ def test_hot_path_jet_matches_jet_force():
     k = _Constants(craft)
     rng = np.random.default_rng(1)
     n = 4
-    eta = rng.normal(0, 0.2, (n, 6))
-    nu = rng.normal(0, 0.5, (n, 6))
-    nu[:, 0] += 4.0
+    eta, nu = _random_states(rng, n, 0.2, 0.5)
     throttle = np.array([0.1, 0.2, 0.3, 0.5])
     steer = np.array([0.4, -0.2, 0.1, -0.4])
     v2 = jet_velocity(throttle, craft)
