@@ -6,7 +6,8 @@ leash/lead; silence for lead_timeout is reported lost and leash/lead stops.
 reference_generator: disengaged by default, engaged by leash/engage, estop,
 lead lost and the leash_min rule all give speed 0.
 surge / heading controllers: fresh inputs give throttle and steer of the right
-sign, the steer never exceeds its limit, stale odometry and estop give 0.
+sign, the steer never exceeds its limit nor the heel limit (which follows the applied throttle),
+stale odometry and estop give 0.
 """
 import math
 import threading
@@ -292,7 +293,9 @@ def test_controllers_sign_limit_stale_and_estop(graph):
     limit_deg = 20.0
     limit = math.radians(limit_deg)
     graph.start('pwc_autopilot_ros', 'surge_controller')
-    graph.start('pwc_autopilot_ros', 'heading_controller', params={'steer_limit_deg': limit_deg})
+    # the heel limit lifted (its range's top): here the steer limit is what binds (the next test has the heel limit)
+    graph.start('pwc_autopilot_ros', 'heading_controller',
+                params={'steer_limit_deg': limit_deg, 'max_lateral_accel': 50.0})
     throttle = graph.subscribe(topics.CMD_THROTTLE, Float64)
     steer = graph.subscribe(topics.CMD_STEER, Float64)
     pub_speed = graph.publisher(topics.REF_SPEED, Float64)
@@ -351,5 +354,44 @@ def test_controllers_sign_limit_stale_and_estop(graph):
         assert min(m.data for m in msgs) < -0.9 * limit
         msgs, _ = throttle.snapshot()
         assert all(0.0 <= m.data <= 1.0 for m in msgs)
+    finally:
+        feeder.stop()
+
+
+def test_heading_controller_holds_the_heel_limit_and_follows_the_applied_throttle(graph):
+    """At 6 m/s a 2.5 rad heading error asks full nozzle, but the default heel limit (5 m/s^2) holds
+    it at a / (u K(u) ratio): 19.9 deg with the Table 5 throttle (ratio 1), half that with twice the
+    throttle (twice the jet's momentum flux, twice the authority)."""
+    from nav_msgs.msg import Odometry
+    from std_msgs.msg import Float64
+    from pwc_autopilot_ros.control.pole_placement import nomoto_at, steady_state_throttle
+
+    u = 6.0
+    graph.start('pwc_autopilot_ros', 'heading_controller')
+    steer = graph.subscribe(topics.CMD_STEER, Float64)
+    pub_heading = graph.publisher(topics.REF_HEADING, Float64)
+    pub_odom = graph.publisher(topics.PWC_ODOM, Odometry)
+    pub_throttle = graph.publisher(topics.CMD_THROTTLE, Float64)
+    assert matched(graph, (pub_heading, pub_odom, pub_throttle)), 'heading_controller did not subscribe'
+    x_ss = steady_state_throttle(u)
+    applied = {'throttle': x_ss}
+    feeder = Feeder(20.0)
+    feeder.add(pub_heading, lambda: float64(-2.5))
+    feeder.add(pub_odom, lambda: odometry(CraftState(time.time(), 0.0, 0.0, yaw=0.0, u=u)))
+    feeder.add(pub_throttle, lambda: float64(applied['throttle']))
+    feeder.start()
+    try:
+        def settled_at(value):
+            msgs, _ = steer.snapshot()
+            tail = [m.data for m in msgs[-5:]]
+            return len(tail) == 5 and all(abs(x - value) < 1e-6 for x in tail)
+
+        heel_limit = 5.0 / (u * nomoto_at(u)[0])
+        assert math.radians(15.0) < heel_limit < math.radians(24.0)    # below the 24 deg steer limit
+        assert graph.wait_for(lambda: settled_at(-heel_limit), 10.0), steer.last
+        applied['throttle'] = 2.0 * x_ss
+        assert graph.wait_for(lambda: settled_at(-heel_limit / 2.0), 5.0), steer.last
+        msgs, _ = steer.snapshot()
+        assert max(abs(m.data) for m in msgs) <= heel_limit + 1e-9
     finally:
         feeder.stop()
