@@ -12,7 +12,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 from pwc_autopilot_ros.mavlink.link import FrameReceiver  # noqa: E402
 from pwc_autopilot_ros.mavlink.signing import SignatureVerifier  # noqa: E402
 
-FUZZ_SECONDS = 4.0
+FUZZ_ROUNDS = 20000      # a fixed count, not a wall-time budget: the same inputs on any machine
 
 
 class _Sink:
@@ -71,10 +71,7 @@ def test_receiver_survives_random_and_mutated_input_and_recovers():
     rng = random.Random(12345)
     rx = FrameReceiver(1, 1)
     good = vehicle_frames(60)
-    deadline = time.monotonic() + FUZZ_SECONDS
-    rounds = 0
-    while time.monotonic() < deadline and rounds < 20000:
-        rounds += 1
+    for _ in range(FUZZ_ROUNDS):
         if rng.random() < 0.5:
             junk = bytes(rng.randrange(256) for _ in range(rng.randint(1, 300)))
             if rng.random() < 0.3:
@@ -86,6 +83,8 @@ def test_receiver_survives_random_and_mutated_input_and_recovers():
     assert c.get('garbage', 0) > 0
     assert c.get('bad_crc', 0) > 0
     assert c.get('truncated', 0) > 0
+    # a stream feed that ends mid-frame, then a datagram: the datagram still decodes whole
+    rx.feed(good[1][:9])
     # after the garbage: a datagram of valid frames decodes completely
     before = c.get('frames', 0)
     fresh = vehicle_frames(30, seq0=100)

@@ -107,11 +107,14 @@ class FrameReceiver:
 
     def feed(self, data: bytes, datagram: bool = False) -> List[object]:
         """Parse data; return the accepted messages. datagram=True: a partial frame left
-        at the end is dropped (MAVLink over UDP carries whole frames per datagram)."""
+        at the end is dropped, and so is one left by an earlier stream feed before this
+        datagram is parsed (MAVLink over UDP carries whole frames per datagram)."""
         out: List[object] = []
         if not data:
             return out
         self.counters.count('bytes', len(data))
+        if datagram:
+            self._drop_partial()    # a datagram starts on a frame boundary: no stream leftover joins it
         try:
             msgs = self._mav.parse_buffer(bytes(data)) or []
         except Exception:  # pymavlink raises on some inputs even with robust parsing
@@ -128,13 +131,17 @@ class FrameReceiver:
             if accepted is not None:
                 out.append(accepted)
         if datagram:
-            try:
-                if self._mav.buf_len() > 0:
-                    self.counters.count('truncated')
-                    self._new_parser()
-            except Exception:
-                self._new_parser()
+            self._drop_partial()
         return out
+
+    def _drop_partial(self) -> None:
+        """A partial frame waiting in the parser is dropped and counted truncated."""
+        try:
+            if self._mav.buf_len() > 0:
+                self.counters.count('truncated')
+                self._new_parser()
+        except Exception:
+            self._new_parser()
 
     def _accept(self, m):
         c = self.counters
