@@ -20,9 +20,10 @@ from pwc_sim_ros.evaluation.scenario_config import load_scenario, node_parameter
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
-# convoy: tests/test_ros_convoy.py runs it, with its per-craft checks
+# convoy: tests/test_ros_convoy.py runs it, with its per-craft checks; rough_head_sea_advice:
+# tests/test_ros_status_advice.py runs it and then the lead at the speed it advised
 SCENARIOS = sorted(p.stem for p in (REPO / 'config' / 'scenarios').glob('*.yaml')
-                   if p.stem not in ('demo', 'convoy'))
+                   if p.stem not in ('demo', 'convoy', 'rough_head_sea_advice'))
 RTF_CEILING = 50.0
 
 

@@ -288,8 +288,10 @@ def _heading_steps(ref: np.ndarray, craft: np.ndarray, min_step: float = math.ra
 # -- metrics ---------------------------------------------------------------------------------
 def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float = 20.0,
                     leash_max: float = 50.0, evaluate_after: Optional[float] = None,
-                    catchup_tolerance: float = 3.0, wave_start_time: float = 0.0) -> dict:
-    """The metrics.json dict of a mission."""
+                    catchup_tolerance: float = 3.0, wave_start_time: float = 0.0,
+                    advice_after: Optional[float] = None) -> dict:
+    """The metrics.json dict of a mission. advice_after [s]: the window of ``leash_status``
+    starts here (default: half the recorded duration)."""
     m: dict = {'setpoint': setpoint, 'leash_min': leash_min, 'leash_max': leash_max}
     craft, lead = ser.craft, ser.lead
     m['samples'] = {'craft': int(len(craft)), 'lead': int(len(lead))}
@@ -357,6 +359,7 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
             prog[key] = _f(np.mean(vmg))
             prog['mean_speed_rough' if wave_start_time > 0 else 'mean_speed'] = _f(np.mean(c[:, 6]))
     m['progress'] = prog
+    m['leash_status'] = _leash_status(ser, advice_after)
 
     # heading: error to the reference, reference steps, turns where the lead turned
     h = {}
@@ -507,6 +510,41 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
     return m
 
 
+def _leash_status(ser: MissionSeries, advice_after: Optional[float]) -> dict:
+    """What leash/status told the lead boat from ``advice_after`` on (reference_generator's
+    /diagnostics carry the same fields): the mean followable lead speed it advised, the fraction
+    of reports saying the leash holds, and the way the craft made good toward the lead in the same
+    window, also as a fraction of the advice (issue 14: a lead at the advised speed is kept
+    within 10 %)."""
+    craft, lead = ser.craft, ser.lead
+    out: dict = {'window_start': None, 'reports': 0}
+    if len(craft) < 3:
+        return out
+    t0 = float(advice_after) if advice_after is not None else float(craft[0, 0] + 0.5 * (craft[-1, 0] - craft[0, 0]))
+    out['window_start'] = t0
+    rep = [kv for tt, name, kv in ser.diagnostics
+           if tt >= t0 and name.split('/')[-1] == 'reference_generator' and 'max_lead_speed' in kv]
+    out['reports'] = len(rep)
+    if rep:
+        out['advised_lead_speed_mean'] = _f(np.mean([float(kv['max_lead_speed']) for kv in rep]))
+        out['holds_fraction'] = _f(np.mean([str(kv.get('leash_holds')).lower() in ('true', '1') for kv in rep]))
+    sel = craft[:, 0] >= t0
+    if len(lead) > 1:
+        sel &= craft[:, 0] <= lead[-1, 0]
+        c = craft[sel]
+        if len(c) > 2:
+            v = np.gradient(c[:, 1:3], c[:, 0], axis=0)
+            to = _interp_lead(lead, c[:, 0]) - c[:, 1:3]
+            n = np.maximum(np.hypot(to[:, 0], to[:, 1]), 1e-6)
+            out['made_good_toward_lead_mps'] = _f(np.mean((v[:, 0] * to[:, 0] + v[:, 1] * to[:, 1]) / n))
+            ls = lead[lead[:, 0] >= t0]
+            out['lead_speed_mean'] = _f(np.mean(ls[:, 4])) if len(ls) else None
+            adv = out.get('advised_lead_speed_mean')
+            if adv:
+                out['made_good_over_advice'] = _f(out['made_good_toward_lead_mps'] / adv)
+    return out
+
+
 def metrics_for(ser: MissionSeries, scenario=None) -> dict:
     """compute_metrics with the scenario's setpoint, band and evaluation window."""
     if scenario is None:
@@ -515,7 +553,8 @@ def metrics_for(ser: MissionSeries, scenario=None) -> dict:
                            leash_max=scenario.leash_max,
                            evaluate_after=scenario.metrics.get('evaluate_after'),
                            catchup_tolerance=scenario.metrics.get('catchup_tolerance', 3.0),
-                           wave_start_time=scenario.wave_start_time)
+                           wave_start_time=scenario.wave_start_time,
+                           advice_after=scenario.metrics.get('advice_after'))
 
 
 def metrics_from_mcap(path, scenario=None) -> dict:

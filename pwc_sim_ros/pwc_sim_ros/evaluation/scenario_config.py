@@ -65,6 +65,7 @@ where the key ends in `_deg`, otherwise SI)::
                                      # (null: the first time the gap is within
                                      # catchup_tolerance of the setpoint)
       catchup_tolerance: 3.0         # m
+      advice_after: null             # s; leash_status (leash/status's advice) from here (null: half the run)
     expect:                          # pass/fail criteria on metrics.json (dotted keys)
       gap.rms_error_after_catchup: {max: 1.5}
       gap.min: {min: 20.0}
@@ -109,7 +110,7 @@ _CRAFT_KEYS = {'initial_pose', 'initial_speed'}
 _WAVE_KEYS = {'model', 'height', 'period', 'direction_deg', 'start_time', 'seed'}
 _CURRENT_KEYS = {'speed', 'direction_deg'}
 _LEASH_KEYS = {'distance', 'min', 'max', 'speed_max'}
-_METRICS_KEYS = {'evaluate_after', 'catchup_tolerance'}
+_METRICS_KEYS = {'evaluate_after', 'catchup_tolerance', 'advice_after'}
 _CONVOY_KEYS = {'namespace', 'initial_pose', 'initial_speed', 'leash', 'params', 'expect'}
 #: the nodes of a convoy's following craft (simulated directly, on the lead craft's /clock)
 CONVOY_NODES = ('plant',) + AUTOPILOT_NODES
@@ -391,6 +392,8 @@ def parse_scenario(data: dict, src: str = '<scenario>') -> Scenario:
     if metrics.get('evaluate_after') is not None:
         metrics['evaluate_after'] = _num(src, 'metrics.evaluate_after', metrics['evaluate_after'], 0.0,
                                          sc.duration)
+    if metrics.get('advice_after') is not None:
+        metrics['advice_after'] = _num(src, 'metrics.advice_after', metrics['advice_after'], 0.0, sc.duration)
     if 'catchup_tolerance' in metrics:
         metrics['catchup_tolerance'] = _num(src, 'metrics.catchup_tolerance', metrics['catchup_tolerance'],
                                             0.1, 100.0)
