@@ -93,3 +93,31 @@ def test_free_floating_craft_drifts_no_faster_than_second_order_drift(heading_de
     drift = math.hypot(plant.eta[0, 0], plant.eta[0, 1]) / duration
     print(f'heading {heading_deg}: drift {drift:.3f} m/s')
     assert drift < 3.0 * stokes_drift(1.2, 6.0)
+
+
+def test_free_floating_craft_in_a_long_beam_swell_rolls_with_the_surface_slope():
+    """A long-crested beam swell (Hs 1.5 m, Tp 10 s, lambda 156 m): a small craft rides the surface,
+    so its roll follows the slope under it (long-wave limit), not more. The sea's relative-velocity
+    damping in sway acts where the hull's lateral force acts (z_h below G), so the craft carried
+    sideways by the orbital velocity (about 0.5 m/s) gets no roll moment from its own damping;
+    with that part at G (lateral_force_depth 0) it rolled 4.4 deg RMS and 17.4 deg at most
+    against a slope of 1.5 deg RMS and 4.1 deg at most."""
+    sea = IrregularWaves(1, 1.5, 10.0, math.pi / 2.0, spreading_s=None, seed=2)   # travelling East
+    plant = PlantModel(1, disturbances=[sea])
+    plant.reset(eta=[0, 0, 0, 0, 0, 0.0], nu=[0, 0, 0, 0, 0, 0], throttle=0.0)     # heading North: beam-on
+    roll, slope = [], []
+    h = 0.5                                                    # [m] finite-difference half-step
+    for k in range(int(90.0 / DT)):
+        plant.step(0.0, 0.0, DT)
+        if k * DT >= 20.0:
+            n, e = plant.eta[0, 0], plant.eta[0, 1]
+            t = plant.time[0] if np.ndim(plant.time) else plant.time
+            dz = (sea.elevation(t, [n], [e + h])[0] - sea.elevation(t, [n], [e - h])[0]) / (2.0 * h)
+            roll.append(plant.eta[0, 3])
+            slope.append(math.atan(dz))
+    roll, slope = np.degrees(roll), np.degrees(slope)
+    print({'roll_rms_deg': float(np.sqrt(np.mean(roll ** 2))), 'slope_rms_deg': float(np.sqrt(np.mean(slope ** 2))),
+           'roll_max_deg': float(np.max(np.abs(roll))), 'slope_max_deg': float(np.max(np.abs(slope)))})
+    assert np.sqrt(np.mean(slope ** 2)) > 0.5                 # the swell tilts the surface by degrees
+    assert np.sqrt(np.mean(roll ** 2)) < 1.5 * np.sqrt(np.mean(slope ** 2))
+    assert np.max(np.abs(roll)) < 1.5 * np.max(np.abs(slope))

@@ -271,6 +271,7 @@ class BatchIrregularWaves(WaveBookkeeping):
         self.heave_stiffness, self.roll_stiffness = st('heave_stiffness'), st('roll_stiffness')
         self.pitch_stiffness, self.horizontal_gain = st('pitch_stiffness'), st('horizontal_gain')
         self.linear_damping = st('linear_damping')                         # (n, 3) [N s/m]
+        self.lateral_force_depth = st('lateral_force_depth')               # (n,) [m] below G
         self.peak_index = np.array([s.peak_index for s in singles], dtype=np.int64)
         self.g, self.length, self.beam, self.hull_averaging = s0.g, s0.length, s0.beam, s0.hull_averaging
         self._reset_crests()

@@ -335,7 +335,7 @@ def sample_spreading(rng: np.random.Generator, size: int, s: float | None) -> np
 
 
 def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_stiffness,
-                    pitch_stiffness, horizontal_gain, linear_damping) -> np.ndarray:
+                    pitch_stiffness, horizontal_gain, linear_damping, lateral_force_depth=0.0) -> np.ndarray:
     """Body-frame generalised force (n, 6) of an irregular sea on a short craft [N, N m].
 
     a, kx, ky, arg: (n, K) hull-averaged amplitudes [m], wave-number components along
@@ -360,6 +360,13 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     craft heaving with the surface, projected on the pitched hull, pushed a
     free-floating craft into the waves at ~0.35 m/s (Hs 1.2 m, Tp 6 s). Only the
     linear damping is split so; the quadratic part stays on the absolute velocity.
+    The sway part acts where the plant's hull lateral force acts, ``lateral_force_depth``
+    z_h [m] below G (craft_parameters.lateral_force_depth, the plant's heel in turns), so
+    it carries that force's roll moment too, K = -z_h D_v v_y: the relative-velocity
+    damping then has one point of action. At G only, a craft carried sideways by a
+    beam sea's orbital velocity met -z_h D_v v in roll from its own damping with nothing
+    to balance it (0.224 m x 3000 N s/m x 1.3 m/s = 870 N m at Hs 2 m, Tp 5 s, above
+    the hull's largest righting moment m g GZ_max = 802 N m).
     Moments: K = -m g GM_T dzeta/dy_l, M = +m g GM_L dzeta/dx_l (small-angle, as the
     plant's eq. 38 restoring).
     """
@@ -379,7 +386,7 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     tau[:, 0] = fx + d[:, 0] * vx
     tau[:, 1] = fy + d[:, 1] * vy
     tau[:, 2] = fz + d[:, 2] * vz
-    tau[:, 3] = -roll_stiffness * slope_y
+    tau[:, 3] = -roll_stiffness * slope_y - np.asarray(lateral_force_depth, dtype=float) * d[:, 1] * vy
     tau[:, 4] = pitch_stiffness * slope_x
     return tau
 
@@ -442,7 +449,7 @@ class IrregularWaves(_WaveBase):
                  waterplane_area: float = WATERPLANE_AREA, length: float = CRAFT_LENGTH,
                  beam: float = CRAFT_BEAM, gm_t: float = GM_T, gm_l: float = GM_L,
                  horizontal_coefficient: float = 1.0, hull_averaging: bool = True,
-                 linear_damping=None):
+                 linear_damping=None, lateral_force_depth: float | None = None):
         super().__init__(n, height, peak_period, direction)
         if peak_period <= 0.0:
             raise ValueError('peak period must be positive')
@@ -463,6 +470,9 @@ class IrregularWaves(_WaveBase):
             c = CraftParameters()
             linear_damping = (c.surge_damping_linear, c.sway_damping_linear, c.heave_damping_linear)
         self.linear_damping = np.array(linear_damping, dtype=float)      # (3,) [N s/m]
+        if lateral_force_depth is None:
+            lateral_force_depth = CraftParameters().lateral_force_depth
+        self.lateral_force_depth = float(lateral_force_depth)            # z_h [m] below G
 
         rng = np.random.default_rng(seed)
         k_n = int(n_components)
@@ -524,7 +534,7 @@ def irregular_sea_update(w, t: float, eta: np.ndarray, nu: np.ndarray) -> np.nda
         a = a * (np.sinc(kx * (w.length / (2.0 * math.pi)))
                  * np.sinc(ky * (w.beam / (2.0 * math.pi))))
     tau = long_wave_loads(a, kx, ky, w.omega, arg, eta[:, 3], eta[:, 4], w.heave_stiffness, w.roll_stiffness,
-                          w.pitch_stiffness, w.horizontal_gain, w.linear_damping)
+                          w.pitch_stiffness, w.horizontal_gain, w.linear_damping, w.lateral_force_depth)
 
     # encounter phase of the peak component, and hits (crest passing the CG)
     gamma = wrap_angle(w.direction - psi)
