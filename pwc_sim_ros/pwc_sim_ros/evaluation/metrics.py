@@ -349,15 +349,11 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
     if len(craft) > 2 and len(lead) > 1:
         # velocity made good toward the lead: craft velocity (from positions) along the line to the lead
         sel = (craft[:, 0] >= max(lead[0, 0], wave_start_time)) & (craft[:, 0] <= lead[-1, 0])
-        c = craft[sel]
-        if len(c) > 2:
-            v = np.gradient(c[:, 1:3], c[:, 0], axis=0)
-            to = _interp_lead(lead, c[:, 0]) - c[:, 1:3]
-            n = np.maximum(np.hypot(to[:, 0], to[:, 1]), 1e-6)
-            vmg = (v[:, 0] * to[:, 0] + v[:, 1] * to[:, 1]) / n
+        vmg = _made_good_toward_lead(craft[sel], lead)
+        if vmg is not None:
             key = 'made_good_toward_lead_rough_mps' if wave_start_time > 0 else 'made_good_toward_lead_mps'
-            prog[key] = _f(np.mean(vmg))
-            prog['mean_speed_rough' if wave_start_time > 0 else 'mean_speed'] = _f(np.mean(c[:, 6]))
+            prog[key] = vmg
+            prog['mean_speed_rough' if wave_start_time > 0 else 'mean_speed'] = _f(np.mean(craft[sel][:, 6]))
     m['progress'] = prog
     m['leash_status'] = _leash_status(ser, advice_after)
 
@@ -528,21 +524,27 @@ def _leash_status(ser: MissionSeries, advice_after: Optional[float]) -> dict:
     if rep:
         out['advised_lead_speed_mean'] = _f(np.mean([float(kv['max_lead_speed']) for kv in rep]))
         out['holds_fraction'] = _f(np.mean([str(kv.get('leash_holds')).lower() in ('true', '1') for kv in rep]))
-    sel = craft[:, 0] >= t0
     if len(lead) > 1:
-        sel &= craft[:, 0] <= lead[-1, 0]
-        c = craft[sel]
-        if len(c) > 2:
-            v = np.gradient(c[:, 1:3], c[:, 0], axis=0)
-            to = _interp_lead(lead, c[:, 0]) - c[:, 1:3]
-            n = np.maximum(np.hypot(to[:, 0], to[:, 1]), 1e-6)
-            out['made_good_toward_lead_mps'] = _f(np.mean((v[:, 0] * to[:, 0] + v[:, 1] * to[:, 1]) / n))
+        vmg = _made_good_toward_lead(craft[(craft[:, 0] >= t0) & (craft[:, 0] <= lead[-1, 0])], lead)
+        if vmg is not None:
+            out['made_good_toward_lead_mps'] = vmg
             ls = lead[lead[:, 0] >= t0]
             out['lead_speed_mean'] = _f(np.mean(ls[:, 4])) if len(ls) else None
             adv = out.get('advised_lead_speed_mean')
             if adv:
-                out['made_good_over_advice'] = _f(out['made_good_toward_lead_mps'] / adv)
+                out['made_good_over_advice'] = _f(vmg / adv)
     return out
+
+
+def _made_good_toward_lead(c: np.ndarray, lead: np.ndarray) -> Optional[float]:
+    """Mean velocity made good toward the lead [m/s] of craft rows c: the craft's velocity (from
+    its positions) along the line to the lead at each sample; None with fewer than 3 rows."""
+    if len(c) <= 2:
+        return None
+    v = np.gradient(c[:, 1:3], c[:, 0], axis=0)
+    to = _interp_lead(lead, c[:, 0]) - c[:, 1:3]
+    n = np.maximum(np.hypot(to[:, 0], to[:, 1]), 1e-6)
+    return _f(np.mean((v[:, 0] * to[:, 0] + v[:, 1] * to[:, 1]) / n))
 
 
 def metrics_for(ser: MissionSeries, scenario=None) -> dict:
