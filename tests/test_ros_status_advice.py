@@ -46,7 +46,7 @@ def test_status_advises_a_lead_speed_the_craft_then_keeps_in_a_rough_irregular_h
     slow['lead'] = dict(base['lead'], speed=round(advised, 3))
     slow['metrics'] = {'advice_after': 80.0}
     slow['expect'] = {'leash_status.made_good_over_advice': {'min': 0.9}, 'leash_status.holds_fraction': {'min': 0.5},
-                      'gap.min': {'min': 20.0}, 'gap.max': {'max': 50.0}, 'waves.capsized': {'equals': False},
+                      'gap.min': {'min': 20.0}, 'gap.max': {'max': 50.0}, 'attitude.max_roll_deg': {'max': 22.4},
                       'failsafe.lead_lost': {'max': 0}}
     r2, m2 = _run(slow, tmp_path, 'at_advised')
     s2 = m2.get('leash_status', {})

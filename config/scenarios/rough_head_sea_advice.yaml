@@ -3,9 +3,6 @@
 # The head-sea strategy cannot keep 5 m/s, and leash/status says so: the leash does not hold and it
 # advises a lower lead speed. tests/test_ros_status_advice.py then runs the same sea with the lead at
 # the advised speed (the second half of the check: the craft keeps it within 10 %).
-# No roll bound here: until the estimator's first estimate (45 s of data) the craft follows in the
-# calm-water wake mode, catching up at up to 6 m/s into the sea, and rolls to 30 deg (measured over DDS,
-# 21 Dec; README "leash/status in a rough sea"). That is a finding, not this scenario's subject.
 name: rough_head_sea_advice
 description: straight lead East at 5 m/s into an irregular head sea Hs 1.5 m, Tp 6 s; leash/status's advice
 sea_state_source: estimator
@@ -24,5 +21,6 @@ expect:
   leash_status.holds_fraction: {max: 0.2}
   leash_status.advised_lead_speed_mean: {max: 4.0, min: 1.0}
   gap.min: {min: 20.0}
+  attitude.max_roll_deg: {max: 22.4}
   waves.capsized: {equals: false}
   failsafe.lead_lost: {max: 0}
