@@ -33,6 +33,14 @@
       pulse_max_height_cv: 0.3
       pulse_min_sharpness: 3.0
       pulse_min_jump: 0.05  # [m/s^2]
+      pulse_fit_span: 0.1  # [s]
+      craft_mass: 348.0  # [kg]
+      craft_heave_added_mass: 2.9674  # [kg]
+      craft_gm_t: 0.625  # [m]
+      craft_gm_l: 3.47  # [m]
+      craft_roll_inertia: 85.7  # [kg m^2]
+      craft_pitch_inertia: 190.28  # [kg m^2]
+      pulse_lever: 0.5  # [m]
       phase_max_age: 2.0  # [s]
       max_gap: 0.5  # [s]
       hold_time: 10.0  # [s]

@@ -1,7 +1,7 @@
 """The sea-state estimator on the plant's simulated IMU (pure, no DDS): pulse-sea phase, calm water."""
 import pytest
 
-from pwc_sim_ros.evaluation.sea_estimator_batch import phase_errors, run_case
+from pwc_sim_ros.evaluation.sea_estimator_batch import errors, phase_errors, run_case
 
 
 @pytest.mark.parametrize('gamma_deg', [180.0, 90.0], ids=['head', 'beam'])
@@ -9,13 +9,18 @@ def test_pulse_sea_phase_is_within_a_tenth_of_a_period_of_the_true_hits(gamma_de
     """The plant's default pulse (slope-sized: 286 N, 143 N m roll, 795 N m pitch at Hs 1.2 m,
     T 6 s; docs/plant.md "Pulse force") through the simulated SBG Ellipse2-D: the onset tracker
     publishes a phase from the first update (45 s of data) and every later hit starts within 0.1
-    of a period of r = 0."""
+    of a period of r = 0; the pulse measurement model reads the sea's Hs, T and direction."""
     r = run_case('pulse', 1.2, 6.0, gamma_deg, duration=100.0, record_phase=True)
     e = phase_errors(r)
     assert e['published'] >= 8 and e['missed_after_first'] == 0, r['phase_at_hits']
     assert e['phase_err_max_abs'] <= 0.1, e['phase_errors']
-    # a pulse sea moves the craft little: no rough sea is read into it, so no period or direction
-    assert r['wave_height'] < 0.15 and r.get('wave_period') is None
+    # the pulse measurement model reads the sea from the steps at the onsets (the spectral Hs of a
+    # pulse sea is 0.005-0.05 m): Hs within 15 %, the wave's own period within 10 %, the
+    # travel direction within 20 deg (docs/sea_state_estimator.md, "Pulse measurement model")
+    err = errors(r)
+    assert r['status'].startswith('pulse'), r['status']
+    assert abs(err['hs_err']) <= 0.15 and abs(err['tp_err']) <= 0.10, err
+    assert abs(err['dir_err_deg']) <= 20.0, err
 
 
 def test_calm_water_reads_no_sea():

@@ -416,6 +416,22 @@ _ESTIMATOR_ROWS: Dict[str, _Row] = {
                             'sine gives ~2)', '', 1.0, 100.0),
     'pulse_min_jump': (None, 'smallest onset step of a_up (13 x the Ellipse2-D two-sample noise at 50 Hz, 3.9e-3 m/s^2)', 'm/s^2',
                        0.0, 10.0),
+    'pulse_fit_span': (None, 'half-span of the least-squares step fits at each pulse onset (pulse measurement '
+                       'model; under a tenth of the shortest encounter period tracked)', 's', 0.04, 0.5),
+    'craft_mass': (None, 'craft mass m of the pulse measurement model (thesis Table 2, eq. 24)', 'kg', 50.0,
+                   2000.0),
+    'craft_heave_added_mass': (None, 'heave added mass A_33 of the pulse measurement model (eq. 48 with rho in '
+                               'kg/L, as the plant: docs/plant.md)', 'kg', 0.0, 2000.0),
+    'craft_gm_t': (None, 'transverse metacentric height GM_T of the pulse measurement model (eq. 43)', 'm', 0.05,
+                   5.0),
+    'craft_gm_l': (None, 'longitudinal metacentric height GM_L of the pulse measurement model (eq. 44)', 'm', 0.1,
+                   50.0),
+    'craft_roll_inertia': (None, "roll inertia with added inertia I_44' = I_xx + A_44 (eq. 20-23, strip theory "
+                           "K_pdot)", 'kg m^2', 1.0, 2000.0),
+    'craft_pitch_inertia': (None, "pitch inertia with added inertia I_55' = I_yy + A_55 (eq. 20-23, eq. 48 "
+                            "M_qdot)", 'kg m^2', 1.0, 5000.0),
+    'pulse_lever': (None, "lever l from the CG to where the pulse's vertical force acts (thesis sec. 3.3, 5.4.3)",
+                    'm', 0.01, 3.0),
     'phase_max_age': (None, 'phase extrapolated at most this long past the last IMU sample', 's', 0.1, 30.0),
     'max_gap': (None, 'a larger gap between IMU samples restarts the analysis window', 's', 0.05, 10.0),
     'hold_time': (None, 'estimate held this long after the IMU stops, then stale (nothing published)', 's',

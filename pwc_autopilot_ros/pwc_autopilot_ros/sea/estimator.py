@@ -48,6 +48,34 @@ Method (every update, over the last ``window`` s of valid samples):
    the hit begins: ``hit_lead`` of a period before the peak of the upward load (the wave's heave
    maximum, corrected for the heave response phase). The thesis's hit window is the first
    tenth of the encounter period (sec. 5.4.3, eq. 72-73): its load peaks half of it, 0.05, in.
+7. Pulse-train onset tracker (``_track_pulse``, tried first): the thesis's pulse sea switches
+   its force on at once, so a_up steps within one IMU sample. The largest two-sample jumps over
+   ``pulse_search`` s, their height-weighted lag autocorrelation (T_e) and a chain of one onset
+   per cycle over ``phase_cycles`` periods fitted by a line t_n = t_0 + n T_e give the phase
+   (r = 0 at an onset), published when the chain is regular, sharp and large enough
+   (``pulse_max_residual``, ``pulse_max_height_cv``, ``pulse_min_sharpness``, ``pulse_min_jump``).
+8. Pulse measurement model (deviation: a real craft never meets the thesis's idealised pulse;
+   such a sea can only be read through the model that defines it, as the spectral path reads
+   irregular seas through linear wave theory). When the onset tracker holds a train, the
+   steps at its onsets are read through the thesis's pulse (sec. 3.3, 5.4.3, eq. 71-73 as the
+   plant implements it, slope scaling of docs/plant.md "Pulse force":
+   K0 = m g GM_T k Hs / 2, M0 = m g GM_L k Hs / 2, V = K0 / l, k = omega_0^2 / g;
+   Z = -V, K = K0 sin(gamma), M = -M0 cos(gamma) in FRD, gamma = beta - psi in NED):
+   - the vertical specific-force step (``step_of_mean``, median over the onsets) is
+     V / (m + A_33): the loads other than the pulse are continuous in the state, so only the
+     pulse steps at its onset;
+   - the roll and pitch angular-acceleration steps (kinks of the FLU gyro rates, ``slope_step``)
+     are K / I_44' and -M / I_55' (FLU pitch is minus FRD's), so
+     gamma = atan2(I_44' dp', I_55' dq' GM_T / GM_L) (``pulse_sea_from_steps``) and the ENU
+     travel direction is beta = psi - gamma (psi: the ENU heading at the onsets);
+   - omega_0 from the tracker's T_e through the Doppler relation along beta (the spectral path's
+     candidates, in its order: met with +omega_e on either root, then overtaken). The pulse has
+     no wavenumber to choose between them, so where there are several (following seas below
+     g / (4 U)) the first is published and the estimate marked ambiguous;
+   - Hs = 2 K0 / (m g GM_T k) = 2 V l / (m GM_T omega_0^2) (``pulse_height``).
+   Published (wave_height, wave_period = the wave's own period, wave_direction as the
+   spectral path's, status ``pulse``) when the spectral Hs is below the pulse model's; the
+   craft constants are SeaEstimatorParams' ``craft_*`` and ``pulse_lever``.
 
 Nothing is published that the data cannot support: no estimate before ``min_window`` s of
 valid samples, no period / direction in seas below ``calm_height``, no phase unless as above,
@@ -124,6 +152,18 @@ class SeaEstimatorParams:
     pulse_max_height_cv: float = 0.3     # pulse_max_height_cv: onset jump std / mean to publish [-]
     pulse_min_sharpness: float = 3.0     # pulse_min_sharpness: onset jump / rms jerk within 0.3 s of it [-]
     pulse_min_jump: float = 0.05         # pulse_min_jump: smallest onset step of a_up [m/s^2]
+    pulse_fit_span: float = 0.1          # pulse_fit_span: half-span of the step fits at each onset [s], [0.04, 0.5]
+    # the craft constants of the pulse measurement model (module docstring, 8): what the autopilot knows of its hull
+    craft_mass: float = 348.0            # craft_mass: m, dry weight [kg] (thesis Table 2, eq. 24)
+    craft_heave_added_mass: float = 2.9674  # craft_heave_added_mass: A_33 = -Z_wdot [kg] (eq. 48 with rho in kg/L,
+    #                                      as the plant uses: docs/plant.md, CraftParameters.added_mass_diagonal)
+    craft_gm_t: float = 0.625            # craft_gm_t: transverse metacentric height GM_T [m] (eq. 43)
+    craft_gm_l: float = 3.47             # craft_gm_l: longitudinal metacentric height GM_L [m] (eq. 44)
+    craft_roll_inertia: float = 85.70    # craft_roll_inertia: I_44' = I_xx + A_44 = 48.94 + 36.76 [kg m^2]
+    #                                      (half cylinder eq. 20-23; strip theory K_pdot, docs/plant.md)
+    craft_pitch_inertia: float = 190.28  # craft_pitch_inertia: I_55' = I_yy + A_55 = 187.20 + 3.09 [kg m^2]
+    #                                      (eq. 20-23; eq. 48's M_qdot, docs/plant.md)
+    pulse_lever: float = 0.5             # pulse_lever: l, from the CG to where V acts [m] (thesis sec. 3.3, 5.4.3)
     phase_max_age: float = 2.0           # phase_max_age: phase extrapolated at most this past the last sample [s]
     max_gap: float = 0.5                 # max_gap: a larger gap between samples restarts the window [s]
     hold_time: float = 10.0              # hold_time: estimate held this long after the input stops, then stale [s]
@@ -208,6 +248,76 @@ def map_to_true_frequency(omega_e, u_along: float, sign: int, root: int, g: floa
     return np.where((disc >= 0.0) & (w > 0.0), w, np.nan)
 
 
+def heave_step_acceleration(tau, natural_frequency: float, damping_ratio: float):
+    """Vertical acceleration after a unit step of the force per mass at tau = 0 [-] of the heave
+    second-order system (heave_response): exp(-z w tau) (cos w_d tau - z w / w_d sin w_d tau)
+    for tau >= 0 (1 at the step, then the hull's ringing), 0 before."""
+    tau = np.asarray(tau, dtype=float)
+    z, w = damping_ratio, natural_frequency
+    wd = w * math.sqrt(max(1.0 - z * z, 1e-9))
+    ts = np.maximum(tau, 0.0)
+    g = np.exp(-z * w * ts) * (np.cos(wd * ts) - z * w / wd * np.sin(wd * ts))
+    return np.where(tau >= 0.0, g, 0.0)
+
+
+def step_of_mean(t, y, t0: float, dt: float, natural_frequency: float, damping_ratio: float) -> float:
+    """Step [units of y] near t0 of the vertical acceleration sampled as means over (t_i - dt, t_i]
+    (the IMU's integrate-and-dump specific force): least squares of
+    y = c0 + c1 s + c2 s^2 + D g_i + E h1_i + F h2_i, s = t_i - dt/2 - t_on, with g_i the interval
+    mean of the hull's response to a unit step at t_on (heave_step_acceleration: the push's own
+    ringing, which a bare step reads 8 % high) and h1, h2 the interval means of max(t - t_on, 0)
+    and its square / 2 (the slope and curvature the other motions add after the onset: at speed
+    the pitch the hit starts drives the hull's body heave velocity and its damping, 6 % low in a
+    head sea without them). The onset t_on is searched within a sample of t0 (the tracker's
+    two-sample centroid is a bare step's) for the smallest residual; returns D there."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    sub = (np.arange(16) + 0.5) / 16.0                   # midpoints of 16 sub-intervals
+    best = (math.inf, 0.0)
+    for t_on in t0 + dt * np.linspace(-1.0, 1.0, 41):
+        g = np.mean(heave_step_acceleration(t[:, None] - dt * (1.0 - sub[None, :]) - t_on,
+                                            natural_frequency, damping_ratio), axis=1)
+        s = t - 0.5 * dt - t_on
+        a = np.maximum(t - dt - t_on, 0.0)
+        b = np.maximum(t - t_on, 0.0)
+        x = np.column_stack([np.ones_like(t), s, s * s, g, (b * b - a * a) / (2.0 * dt),
+                             (b ** 3 - a ** 3) / (6.0 * dt)])
+        coef, *_ = np.linalg.lstsq(x, y, rcond=None)
+        res = float(np.sum((x @ coef - y) ** 2))
+        if res < best[0]:
+            best = (res, float(coef[3]))
+    return best[1]
+
+
+def slope_step(t, y, t0: float) -> float:
+    """Step of the slope dy/dt at t0 [units of y / s] of a signal sampled at instants t (the gyro's
+    rates: an angular-acceleration step is a kink in the rate): least squares of
+    y = c0 + c1 s + c2 s^2 + c3 s^3 + D max(s, 0), s = t - t0; returns D."""
+    s = np.asarray(t, dtype=float) - t0
+    x = np.column_stack([np.ones_like(s), s, s * s, s ** 3, np.maximum(s, 0.0)])
+    return float(np.linalg.lstsq(x, np.asarray(y, dtype=float), rcond=None)[0][4])
+
+
+def pulse_sea_from_steps(d_fz: float, d_pdot: float, d_qdot: float, p: SeaEstimatorParams) -> Optional[dict]:
+    """The pulse's loads from the steps at an onset (module docstring, 8): the vertical specific
+    force step d_fz [m/s^2] and the FLU roll and pitch angular-acceleration steps d_pdot, d_qdot
+    [rad/s^2]. V = (m + A_33) d_fz [N]; the relative travel direction gamma (FRD, beta - psi in
+    NED, PulseWaves) from K = K0 sin(gamma) = I_44' d_pdot and M = -M0 cos(gamma) = -I_55' d_qdot
+    (FLU pitch is minus FRD's), M0 / K0 = GM_L / GM_T. None unless the craft was pushed up."""
+    v = (p.craft_mass + p.craft_heave_added_mass) * d_fz
+    if not v > 0.0:
+        return None
+    gamma = math.atan2(d_pdot * p.craft_roll_inertia, d_qdot * p.craft_pitch_inertia * p.craft_gm_t / p.craft_gm_l)
+    return {'vertical_force': v, 'gamma': gamma}
+
+
+def pulse_height(vertical_force: float, omega0: float, p: SeaEstimatorParams) -> float:
+    """Hs [m] of the slope-scaled pulse (docs/plant.md "Pulse force") that pushes with V
+    [N] at wave frequency omega0 [rad/s]: K0 = V l = m g GM_T k Hs / 2, k = omega0^2 / g, so
+    Hs = 2 V l / (m GM_T omega0^2)."""
+    return 2.0 * vertical_force * p.pulse_lever / (p.craft_mass * p.craft_gm_t * omega0 * omega0)
+
+
 class SeaStateEstimator:
     """The estimator's state: sample buffers, counters, the last estimate. See the module docstring."""
 
@@ -218,13 +328,14 @@ class SeaStateEstimator:
         _signal()                   # import scipy.signal now (node start-up), not at the first analysis
         self.params = params
         self.rejected: Dict[str, int] = {r: 0 for r in self.REASONS}
-        self._imu = deque()         # (t, a_up, slope_e, slope_n)
+        self._imu = deque()         # (t, a_up, slope_e, slope_n, roll rate p, pitch rate q (FLU))
         self._odom = deque()        # (t, v_east, v_north, yaw)
         self._last_imu_t: Optional[float] = None
         self._last_odom_t: Optional[float] = None
         self._next_update = -math.inf
         self.estimate: Optional[SeaEstimate] = None
         self._phase_model = None    # (omega_e, phi0, offset) with crest phase = omega_e t + phi0 + offset
+        self._pulse_sea = None      # the pulse measurement model's sea of the last update (dict) or None
         self.updates = 0
 
     # -- inputs ------------------------------------------------------------------------
@@ -261,7 +372,8 @@ class SeaStateEstimator:
         n_u = r22
         if n_u < 0.2:                            # beyond ~78 deg of tilt: no surface slope
             return self._reject('imu_out_of_range')
-        self._imu.append((t, a_up, -n_e / n_u, -n_n / n_u))
+        self._imu.append((t, a_up, -n_e / n_u, -n_n / n_u, float(angular_velocity[0]),
+                          float(angular_velocity[1])))
         while self._imu and self._imu[0][0] < t - p.window:
             self._imu.popleft()
         return None
@@ -390,6 +502,7 @@ class SeaStateEstimator:
             # pulse seas) still has a phase to track
             self._track_phase(t, a_up, fs, self._fundamental(fb, s_z), est)
             est.status = 'calm'
+            self._apply_pulse_sea(est)
             return est
         pk = (we >= we_p * (1.0 - p.peak_band)) & (we <= we_p * (1.0 + p.peak_band))
         if np.count_nonzero(pk) < 1:
@@ -407,7 +520,10 @@ class SeaStateEstimator:
             est.spreading = math.sqrt(2.0 * (1.0 - r1))
             k_meas = math.sqrt(sss / szz)
         else:
+            # no direction from the slopes; a pulse train still has its phase and its sea (8)
+            self._track_phase(t, a_up, fs, self._fundamental(fb, s_z), est)
             est.status = 'no slope signal'
+            self._apply_pulse_sea(est)
             return est
         beta_a = math.atan2(q_n, q_e)
         # Doppler: ground velocity over the window
@@ -442,6 +558,7 @@ class SeaStateEstimator:
         est.wave_direction_sigma = (est.spreading or 0.0) / math.sqrt(max(dof / 2.0, 1.0))
         self._track_phase(t, a_up, fs, self._fundamental(fb, s_z), est)
         est.status = 'ambiguous' if est.ambiguous else 'ok'
+        self._apply_pulse_sea(est)
         return est
 
     def _heave(self, a_up, fs):
@@ -495,6 +612,7 @@ class SeaStateEstimator:
         signal = _signal()
         p = self.params
         self._phase_model = None
+        self._pulse_sea = None
         if self._track_pulse(est):
             return
         te = TWO_PI / we_p
@@ -650,7 +768,78 @@ class SeaStateEstimator:
         est.encounter_period = te_fit
         est.phase_ok = True
         est.phase_reason = 'pulse train'
+        self._pulse_sea = self._measure_pulse_sea(tt, te_fit, res_cyc)
         return True
+
+    def _measure_pulse_sea(self, t_on, te: float, res_cyc: float) -> Optional[dict]:
+        """The pulse measurement model (module docstring, 8): Hs, T and the ENU travel direction of
+        the thesis's pulse sea from the steps at the onsets ``t_on`` [s] of a locked train of
+        encounter period ``te`` [s]. None where the steps do not give a sea."""
+        p = self.params
+        raw = self._raw
+        t_all = raw[:, 0]
+        dt = float(np.median(np.diff(t_all)))
+        d_f, d_p, d_q = [], [], []
+        for t0 in t_on:
+            sel = (t_all >= t0 - p.pulse_fit_span) & (t_all <= t0 + p.pulse_fit_span + dt)
+            ts = t_all[sel]
+            if len(ts) < 8:
+                continue
+            d_f.append(step_of_mean(ts, raw[sel, 1], t0, dt, p.heave_natural_frequency, p.heave_damping_ratio))
+            d_p.append(slope_step(ts, raw[sel, 4], t0))
+            d_q.append(slope_step(ts, raw[sel, 5], t0))
+        if len(d_f) < 3:
+            return None
+        d_f, d_p, d_q = np.array(d_f), np.array(d_p), np.array(d_q)
+        sea = pulse_sea_from_steps(float(np.median(d_f)), float(np.median(d_p)), float(np.median(d_q)), p)
+        if sea is None:
+            return None
+        gam = np.arctan2(d_p * p.craft_roll_inertia,
+                         d_q * p.craft_pitch_inertia * p.craft_gm_t / p.craft_gm_l)
+        n = len(d_f)
+        sea['direction_sigma'] = float(np.sqrt(-2.0 * np.log(max(float(np.abs(np.mean(np.exp(1j * gam)))),
+                                                                   1e-12)))) / math.sqrt(n)
+        sea['force_step_cv'] = float(np.std(d_f) / max(abs(float(np.median(d_f))), 1e-12))
+        sea.update(n=n, te=te, te_sigma=te * res_cyc / math.sqrt(n), t_on=np.asarray(t_on, dtype=float))
+        return sea
+
+    def _apply_pulse_sea(self, est: SeaEstimate) -> None:
+        """Publish the pulse measurement model's sea (module docstring, 8) in est when the onset
+        tracker holds a pulse train and the spectral Hs is below the pulse model's."""
+        p = self.params
+        sea = self._pulse_sea
+        if sea is None or not est.phase_ok:
+            return
+        od = np.asarray(self._odom, dtype=float)
+        psi = np.unwrap(od[:, 3])
+        psi_on = np.interp(sea['t_on'], od[:, 0], psi)
+        psi_m = math.atan2(float(np.mean(np.sin(psi_on))), float(np.mean(np.cos(psi_on))))
+        # FRD gamma = beta_NED - psi_NED = psi_ENU - beta_ENU
+        beta = math.atan2(math.sin(psi_m - sea['gamma']), math.cos(psi_m - sea['gamma']))
+        ve, vn = float(np.mean(od[:, 1])), float(np.mean(od[:, 2]))
+        u_al = ve * math.cos(beta) + vn * math.sin(beta)
+        we = TWO_PI / sea['te']
+        # the spectral path's candidates in its order (met: both Doppler roots, then overtaken); the
+        # pulse model has no wavenumber to choose between them, so the first is taken (module docstring, 8)
+        cands = [(w, sign) for sign in (1, -1) for w, _root in doppler_roots(sign * we, u_al, p.g)]
+        if not cands:
+            return
+        w0, _sign = cands[0]
+        hs = pulse_height(sea['vertical_force'], w0, p)
+        if est.wave_height is not None and est.wave_height >= hs:
+            return
+        slope = max(abs(1.0 - 2.0 * w0 * u_al / p.g), 0.2)
+        w_sigma = we * (sea['te_sigma'] / sea['te']) / slope
+        est.wave_height = hs
+        est.wave_height_sigma = hs * math.sqrt(sea['force_step_cv'] ** 2 / sea['n'] + (2.0 * w_sigma / w0) ** 2)
+        est.wave_period = TWO_PI / w0
+        est.wave_period_sigma = est.wave_period * w_sigma / w0
+        est.wave_direction = beta
+        est.wave_direction_sigma = sea['direction_sigma']
+        est.candidates = len(cands)
+        est.ambiguous = len(cands) > 1
+        est.spreading = est.check_factor = None
+        est.status = 'pulse ambiguous' if est.ambiguous else 'pulse'
 
     def diagnostics(self, now: float) -> dict:
         """Key values for /diagnostics (uncertainties included)."""

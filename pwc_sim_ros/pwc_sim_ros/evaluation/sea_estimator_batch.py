@@ -19,7 +19,9 @@ Prints a markdown table and one JSON summary line; writes OUT/table.md and OUT/r
 
 ``--pulse``: the plant's pulse sea (waves.model pulse, its default slope scaling) instead; each
 row is the published phase at every true hit's start (``phase_errors``: 0 is on time), the
-first hit it was published at, and how many of the hits after that had none.
+first hit it was published at, how many of the hits after that had none, and the sea the
+estimator's pulse measurement model reads from the steps at the onsets (Hs, the wave's own
+period T and the travel direction against the truth; docs/sea_state_estimator.md).
 """
 from __future__ import annotations
 
@@ -151,18 +153,25 @@ def _pulse_main(a) -> int:
     t0 = time.perf_counter()
     rows = []
     lines = ['| heading | Hs [m] | T [s] | T_e [s] | hits | published | first at [s] | missed after | '
-             'max abs err [period] | mean err [period] |', '|---|---|---|---|---|---|---|---|---|---|']
+             'max abs err [period] | mean err [period] | Hs est [m] | Hs err | T est [s] | T err | dir err [deg] |',
+             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     for name in a.headings:
         for hs in a.heights:
             for tp in a.periods:
                 r = run_case('pulse', hs, tp, HEADINGS[name], a.duration, a.speed, a.seed, record_phase=True)
                 r['heading'] = name
                 r.update(phase_errors(r))
+                r.update(errors(r))
                 rows.append(r)
                 te = _fmt(r.get('encounter_period'), '.2f')
                 line = (f'| {name} | {hs:.1f} | {tp:.1f} | {te} | {r["hits"]} | {r["published"]} | '
                         f'{_fmt(r["first_published_t"], ".1f")} | {r["missed_after_first"]} | '
-                        f'{_fmt(r["phase_err_max_abs"], ".3f")} | {_fmt(r["phase_err_mean"], "+.3f")} |')
+                        f'{_fmt(r["phase_err_max_abs"], ".3f")} | {_fmt(r["phase_err_mean"], "+.3f")} | '
+                        f'{_fmt(r.get("wave_height"), ".2f")} | '
+                        f'{_fmt(None if r["hs_err"] is None else 100 * r["hs_err"], "+.0f")} % | '
+                        f'{_fmt(r.get("wave_period"), ".2f")} | '
+                        f'{_fmt(None if r["tp_err"] is None else 100 * r["tp_err"], "+.0f")} % | '
+                        f'{_fmt(r["dir_err_deg"], "+.0f")} |')
                 lines.append(line)
                 print(line, flush=True)
     summary = {'cases': len(rows), 'published': sum(1 for r in rows if r['published']),
@@ -170,6 +179,11 @@ def _pulse_main(a) -> int:
                'phase_err_max_abs': max((r['phase_err_max_abs'] for r in rows if r['published']),
                                         default=None),
                'missed_after_first': sum(r['missed_after_first'] for r in rows),
+               'hs_within_15pct': sum(1 for r in rows if r['hs_err'] is not None and abs(r['hs_err']) <= 0.15),
+               'tp_within_10pct': sum(1 for r in rows if r['tp_err'] is not None and abs(r['tp_err']) <= 0.10),
+               'dir_within_20deg': sum(1 for r in rows if r['dir_err_deg'] is not None
+                                       and abs(r['dir_err_deg']) <= 20.0),
+               'hs_err_max_abs': max((abs(r['hs_err']) for r in rows if r['hs_err'] is not None), default=None),
                'wall_time_s': round(time.perf_counter() - t0, 1)}
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
