@@ -150,10 +150,29 @@ def rough(period, direction, duration=90.0, **kw):
     return run_mission(straight(duration, plant=plant, **kw))
 
 
+def first_estimate(r) -> float:
+    """When the sea_state_estimator first published a phase (its pulse measurement model reads
+    the sea from the onsets of the first hits: docs/sea_state_estimator.md)."""
+    return float(r.t[np.nonzero(np.isfinite(r.sea['est_phase']))[0][0]])
+
+
 def test_head_sea_throttle_low_during_hits():
     r = rough(6.0, math.pi)                 # waves travel west, the lead east: head sea
-    t, thr, ph = r.t, r.commands['throttle'], r.sea['phase']
-    sel = t >= 40.0
+    _judge_head_sea(r, 40.0, r.sea['phase'], 'head_sea')
+
+
+def test_head_sea_throttle_low_during_hits_on_estimates():
+    """head_sea on the estimator's sea (pulse measurement model): judged from its first published
+    estimate (the craft must meet the first hits to read the sea), on the phase it published."""
+    r = rough(6.0, math.pi, sea_state_source='estimator')
+    t0 = first_estimate(r)
+    assert t0 <= 60.0
+    _judge_head_sea(r, t0, r.sea['est_phase'], 'head_sea_estimator')
+
+
+def _judge_head_sea(r, start, ph, name):
+    t, thr = r.t, r.commands['throttle']
+    sel = t >= start
     ratios = []
     cyc = np.cumsum(np.r_[0, np.diff(np.nan_to_num(ph[sel])) < -0.5])
     for c in np.unique(cyc)[1:-1]:
@@ -161,23 +180,26 @@ def test_head_sea_throttle_low_during_hits():
         hit, between = pc < 0.1, (pc >= 0.3) & (pc <= 0.7)
         if hit.any() and between.any() and tc[between].mean() > 1e-3:
             ratios.append(float(tc[hit].max() / tc[between].mean()))
-    modes = {md for md, tt in zip(r.mode, t) if tt >= 40.0}
+    modes = {md for md, tt in zip(r.mode, t) if tt >= start}
     out = {'encounters': len(ratios), 'worst_ratio': max(ratios), 'mean_ratio': float(np.mean(ratios)),
            'modes': sorted(modes), 'made_good_mps': float(np.mean(r.craft['u'][sel] * np.cos(r.craft['yaw'][sel]))),
            'max_roll_deg': float(np.degrees(np.max(np.abs(r.craft['roll'][sel])))),
            'max_pitch_deg': float(np.degrees(np.max(np.abs(r.craft['pitch'][sel])))), 'capsized': r.capsized}
-    _show('head_sea', out)
+    _show(name, out)
     assert not r.capsized and out['max_roll_deg'] <= ROLL_LIMIT_DEG
     assert len(ratios) >= 5
     assert max(ratios) <= 0.30
     assert modes == {'head'}
 
 
+@pytest.mark.parametrize('source', ['truth', 'estimator'])
 @pytest.mark.parametrize('period', [6.0, 8.0])
-def test_beam_sea_no_beam_hits_no_capsize_makes_way(period):
-    r = rough(period, math.pi / 2, duration=110.0)   # waves travel north, the lead east: beam sea
+def test_beam_sea_no_beam_hits_no_capsize_makes_way(period, source):
+    """On the estimator's sea the hits are counted from its first published estimate (the first
+    hits are what it reads the sea from)."""
+    r = rough(period, math.pi / 2, duration=110.0, sea_state_source=source)   # waves north, lead east
     t = r.t
-    start = np.searchsorted(t, 30.0)
+    start = np.searchsorted(t, 30.0 if source == 'truth' else first_estimate(r))
     # hits counted from the step after the waves appear (the sea starts between two crests, phase 0.5)
     beam_hits = int(r.hits_by_sector['beam'][-1] - r.hits_by_sector['beam'][start + 1])
     sel = t >= 30.0
@@ -186,7 +208,7 @@ def test_beam_sea_no_beam_hits_no_capsize_makes_way(period):
     to = np.column_stack([r.lead['x'][sel] - r.craft['x'][sel], r.lead['y'][sel] - r.craft['y'][sel]])
     vmg = (vx * to[:, 0] + vy * to[:, 1]) / np.hypot(to[:, 0], to[:, 1])
     hits = {k: int(v[-1] - v[start + 1]) for k, v in r.hits_by_sector.items()}
-    out = {'period': period, 'beam_hits': beam_hits, 'hits': hits,
+    out = {'period': period, 'source': source, 'from_t': float(t[start]), 'beam_hits': beam_hits, 'hits': hits,
            'max_roll_deg': float(np.degrees(np.max(np.abs(r.craft['roll'][sel])))), 'capsized': r.capsized,
            'made_good_toward_lead_mps': float(np.mean(vmg)), 'east_progress_m': float(r.craft['x'][-1] - r.craft['x'][start]),
            'modes': sorted({md for md, tt in zip(r.mode, t) if tt >= 30.0})}

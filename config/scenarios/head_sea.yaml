@@ -4,10 +4,12 @@
 # window over the mean between the waves of that encounter), as the pure test does.
 name: head_sea
 description: straight lead East at 5 m/s into pulse waves Hs 1.2 m, T 6 s, travelling West
-# Truth-fed (sea_state_source: truth): the thesis's pulse model pushes the craft for a tenth of each
-# encounter and leaves it on the calm surface otherwise, so the craft's own IMU reads a sea of Hs
-# ~0.1 m and the sea_state_estimator (rightly) reports no rough sea; docs/deviations.md (issue 13).
-sea_state_source: truth
+# On estimates (sea_state_source: estimator): the thesis's pulse barely moves the craft (its heave
+# reads Hs 0.005-0.05 m), so the sea_state_estimator reads it through its pulse measurement model
+# (Hs, T, direction from the steps at the onsets of the hits; docs/sea_state_estimator.md). It
+# publishes from the first update holding 6 onsets (t ~ 54 s); the hit-window ratio is judged on
+# the phase it publishes.
+sea_state_source: estimator
 duration: 120.0
 real_time_factor: 4.0
 lead:

@@ -329,12 +329,15 @@ class SeaStateEstimator:
         self.params = params
         self.rejected: Dict[str, int] = {r: 0 for r in self.REASONS}
         self._imu = deque()         # (t, a_up, slope_e, slope_n, roll rate p, pitch rate q (FLU))
-        self._odom = deque()        # (t, v_east, v_north, yaw)
+        self._odom = deque()        # (t, v_east, v_north, yaw, east, north): position integrated from the velocity
+        self._pos = (0.0, 0.0)      # (east, north) [m] of the last odom sample, dead-reckoned (trapezoid)
+        self._wave_warp = None      # (k / omega_0, beta ENU, Doppler candidates) of the last published pulse sea
         self._last_imu_t: Optional[float] = None
         self._last_odom_t: Optional[float] = None
         self._next_update = -math.inf
         self.estimate: Optional[SeaEstimate] = None
         self._phase_model = None    # (omega_e, phi0, offset) with crest phase = omega_e t + phi0 + offset
+        self._phase_warp = None     # None: the phase model runs on t; else _wave_warp: on the wave's time
         self._pulse_sea = None      # the pulse measurement model's sea of the last update (dict) or None
         self.updates = 0
 
@@ -359,6 +362,7 @@ class SeaStateEstimator:
             self._reject('imu_gap')
             self._imu.clear()
             self._phase_model = None
+            self._wave_warp = None
         self._last_imu_t = t
         qx, qy, qz, qw = qx / nq, qy / nq, qz / nq, qw / nq
         # rows of R (body -> map): third column is the body z axis in map, third row maps to up
@@ -386,7 +390,11 @@ class SeaStateEstimator:
             return self._reject('odom_stamp_backwards')
         self._last_odom_t = t
         c, s = math.cos(yaw), math.sin(yaw)
-        self._odom.append((t, c * u - s * v, s * u + c * v, yaw))
+        ve, vn = c * u - s * v, s * u + c * v
+        if self._odom:
+            t0, ve0, vn0 = self._odom[-1][:3]
+            self._pos = (self._pos[0] + 0.5 * (ve + ve0) * (t - t0), self._pos[1] + 0.5 * (vn + vn0) * (t - t0))
+        self._odom.append((t, ve, vn, yaw) + self._pos)
         while self._odom and self._odom[0][0] < t - self.params.window:
             self._odom.popleft()
         return None
@@ -421,7 +429,28 @@ class SeaStateEstimator:
         if self._last_imu_t is None or now - self._last_imu_t > self.params.phase_max_age:
             return None
         w, phi0 = self._phase_model
-        return float(((w * now + phi0) / TWO_PI) % 1.0)
+        return float(((w * self._wave_time(now) + phi0) / TWO_PI) % 1.0)
+
+    def _wave_time(self, t):
+        """The time the phase model runs on: t itself, or in the wave's frame (module docstring, 7)
+        tau = t - (k / omega_0) xi(t), xi the craft's dead-reckoned position along the travel
+        direction (extrapolated with the last velocity past the last odom sample)."""
+        warp = self._phase_warp
+        if warp is None:
+            return t
+        kw, beta = warp[:2]
+        ce, cn = math.cos(beta), math.sin(beta)
+        last = self._odom[-1]
+        if np.ndim(t) == 0 and t >= last[0]:                 # the phase now: no array of the window
+            return float(t - kw * (last[4] * ce + last[5] * cn + (last[1] * ce + last[2] * cn) * (t - last[0])))
+        od = np.asarray(self._odom, dtype=float)
+        xi = od[:, 4] * ce + od[:, 5] * cn
+        t = np.asarray(t, dtype=float)
+        xi_t = np.interp(t, od[:, 0], xi)
+        past = t > od[-1, 0]
+        xi_t = np.where(past, xi[-1] + (od[-1, 1] * ce + od[-1, 2] * cn) * (t - od[-1, 0]), xi_t)
+        out = t - kw * xi_t
+        return float(out) if out.ndim == 0 else out
 
     def update(self, now: float) -> Optional[SeaEstimate]:
         """Recompute the spectra (call when due(now)); returns the new estimate or None."""
@@ -612,7 +641,16 @@ class SeaStateEstimator:
         signal = _signal()
         p = self.params
         self._phase_model = None
+        self._phase_warp = None
         self._pulse_sea = None
+        if self._wave_warp is not None:
+            # a pulse sea read: its onsets are regular in the wave's frame whatever the craft does
+            # (a rough-sea mode slows it or turns it, and the train no longer repeats at one
+            # encounter period; module docstring, 7)
+            self._phase_warp = self._wave_warp
+            if self._track_pulse(est):
+                return
+            self._phase_warp = self._wave_warp = None
         if self._track_pulse(est):
             return
         te = TWO_PI / we_p
@@ -703,6 +741,12 @@ class SeaStateEstimator:
         j0, j1 = np.maximum(jerk[idx], 0.0), np.maximum(jerk[idx + 1], 0.0)
         tk = (j0 * tu[idx] + j1 * tu[idx + 1]) / np.maximum(j0 + j1, 1e-300)
         hk = j0 + j1                                          # the step of a_up [m/s^2]
+        t_onset = tk
+        if self._phase_warp is not None:
+            tk = self._wave_time(tk)                          # onset times in the wave's frame
+            if np.any(np.diff(tk) <= 0.0):
+                est.phase_reason = 'no pulse train'
+                return False
         # encounter period: the shortest lag at which the onsets' height-weighted autocorrelation is
         # within pulse_lag_ratio of its largest (the hits repeat at T_e and its multiples; the
         # craft's own ringing after a hit correlates with the hit only at fractions of T_e)
@@ -765,10 +809,18 @@ class SeaStateEstimator:
             return False
         w_fit = TWO_PI / te_fit
         self._phase_model = (w_fit, -w_fit * float(np.polyval(coef, nn[-1])))
-        est.encounter_period = te_fit
         est.phase_ok = True
         est.phase_reason = 'pulse train'
-        self._pulse_sea = self._measure_pulse_sea(tt, te_fit, res_cyc)
+        if self._phase_warp is None:
+            est.encounter_period = te_fit
+        else:
+            # te_fit is the wave's own period; the encounter period at the craft's last velocity
+            od = self._odom[-1]
+            u_al = od[1] * math.cos(self._phase_warp[1]) + od[2] * math.sin(self._phase_warp[1])
+            we = abs(w_fit - (w_fit * w_fit / p.g) * u_al)
+            est.encounter_period = TWO_PI / we if we > 0.0 else None
+            est.phase_reason = 'pulse train (wave frame)'
+        self._pulse_sea = self._measure_pulse_sea(t_onset[sel_k], te_fit, res_cyc)
         return True
 
     def _measure_pulse_sea(self, t_on, te: float, res_cyc: float) -> Optional[dict]:
@@ -779,7 +831,7 @@ class SeaStateEstimator:
         raw = self._raw
         t_all = raw[:, 0]
         dt = float(np.median(np.diff(t_all)))
-        d_f, d_p, d_q = [], [], []
+        d_f, d_p, d_q, t_used = [], [], [], []
         for t0 in t_on:
             sel = (t_all >= t0 - p.pulse_fit_span) & (t_all <= t0 + p.pulse_fit_span + dt)
             ts = t_all[sel]
@@ -788,6 +840,7 @@ class SeaStateEstimator:
             d_f.append(step_of_mean(ts, raw[sel, 1], t0, dt, p.heave_natural_frequency, p.heave_damping_ratio))
             d_p.append(slope_step(ts, raw[sel, 4], t0))
             d_q.append(slope_step(ts, raw[sel, 5], t0))
+            t_used.append(t0)
         if len(d_f) < 3:
             return None
         d_f, d_p, d_q = np.array(d_f), np.array(d_p), np.array(d_q)
@@ -800,7 +853,7 @@ class SeaStateEstimator:
         sea['direction_sigma'] = float(np.sqrt(-2.0 * np.log(max(float(np.abs(np.mean(np.exp(1j * gam)))),
                                                                    1e-12)))) / math.sqrt(n)
         sea['force_step_cv'] = float(np.std(d_f) / max(abs(float(np.median(d_f))), 1e-12))
-        sea.update(n=n, te=te, te_sigma=te * res_cyc / math.sqrt(n), t_on=np.asarray(t_on, dtype=float))
+        sea.update(n=n, te=te, te_sigma=te * res_cyc / math.sqrt(n), t_on=np.asarray(t_used), gammas=gam)
         return sea
 
     def _apply_pulse_sea(self, est: SeaEstimate) -> None:
@@ -813,23 +866,34 @@ class SeaStateEstimator:
         od = np.asarray(self._odom, dtype=float)
         psi = np.unwrap(od[:, 3])
         psi_on = np.interp(sea['t_on'], od[:, 0], psi)
-        psi_m = math.atan2(float(np.mean(np.sin(psi_on))), float(np.mean(np.cos(psi_on))))
-        # FRD gamma = beta_NED - psi_NED = psi_ENU - beta_ENU
-        beta = math.atan2(math.sin(psi_m - sea['gamma']), math.cos(psi_m - sea['gamma']))
-        ve, vn = float(np.mean(od[:, 1])), float(np.mean(od[:, 2]))
-        u_al = ve * math.cos(beta) + vn * math.sin(beta)
-        we = TWO_PI / sea['te']
-        # the spectral path's candidates in its order (met: both Doppler roots, then overtaken); the
-        # pulse model has no wavenumber to choose between them, so the first is taken (module docstring, 8)
-        cands = [(w, sign) for sign in (1, -1) for w, _root in doppler_roots(sign * we, u_al, p.g)]
-        if not cands:
-            return
-        w0, _sign = cands[0]
+        # per onset (the craft may turn between them): FRD gamma = beta_NED - psi_NED = psi_ENU - beta_ENU
+        b_on = psi_on - sea['gammas']
+        beta = math.atan2(float(np.mean(np.sin(b_on))), float(np.mean(np.cos(b_on))))
+        if self._phase_warp is not None:
+            # the wave-frame tracker's period is the wave's own: no Doppler to undo (but a
+            # following-sea root chosen when the sea was first read stays as ambiguous as it was)
+            w0 = TWO_PI / sea['te']
+            cands = [(w0, 1)] * self._phase_warp[2]
+        else:
+            span = (od[:, 0] >= sea['t_on'][0]) & (od[:, 0] <= sea['t_on'][-1])
+            vel = od[span] if np.count_nonzero(span) >= 2 else od          # over the onsets' span
+            ve, vn = float(np.mean(vel[:, 1])), float(np.mean(vel[:, 2]))
+            u_al = ve * math.cos(beta) + vn * math.sin(beta)
+            we = TWO_PI / sea['te']
+            # the spectral path's candidates in its order (met: both Doppler roots, then overtaken);
+            # the pulse model has no wavenumber to choose between them, so the first is taken (8)
+            cands = [(w, sign) for sign in (1, -1) for w, _root in doppler_roots(sign * we, u_al, p.g)]
+            if not cands:
+                return
+            w0, _sign = cands[0]
+
         hs = pulse_height(sea['vertical_force'], w0, p)
         if est.wave_height is not None and est.wave_height >= hs:
             return
-        slope = max(abs(1.0 - 2.0 * w0 * u_al / p.g), 0.2)
-        w_sigma = we * (sea['te_sigma'] / sea['te']) / slope
+        if self._phase_warp is not None:
+            w_sigma = w0 * sea['te_sigma'] / sea['te']
+        else:
+            w_sigma = we * (sea['te_sigma'] / sea['te']) / max(abs(1.0 - 2.0 * w0 * u_al / p.g), 0.2)
         est.wave_height = hs
         est.wave_height_sigma = hs * math.sqrt(sea['force_step_cv'] ** 2 / sea['n'] + (2.0 * w_sigma / w0) ** 2)
         est.wave_period = TWO_PI / w0
@@ -840,6 +904,7 @@ class SeaStateEstimator:
         est.ambiguous = len(cands) > 1
         est.spreading = est.check_factor = None
         est.status = 'pulse ambiguous' if est.ambiguous else 'pulse'
+        self._wave_warp = (w0 / p.g, beta, len(cands))        # k / omega_0 = omega_0 / g
 
     def diagnostics(self, now: float) -> dict:
         """Key values for /diagnostics (uncertainties included)."""
