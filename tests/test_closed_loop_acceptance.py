@@ -141,9 +141,9 @@ def test_jet_lift_2s_throttle_overshoot_after_landing():
 
 
 def rough(period, direction, duration=90.0, **kw):
-    # Truth-fed: the thesis's pulse model pushes the craft for a tenth of each encounter and leaves
-    # it on the calm surface otherwise, so the craft's own motions read as a sea of Hs ~0.1 m (the
-    # sea_state_estimator reports that, and no rough mode): see docs/deviations.md (issue 13).
+    # Truth-fed unless asked: each case runs on estimates too (the estimator reads the thesis's
+    # pulse through its pulse measurement model, docs/sea_state_estimator.md), judged from its
+    # first published estimate
     kw.setdefault('sea_state_source', 'truth')
     plant = {'waves.model': 'pulse', 'waves.height': 1.2, 'waves.period': period, 'waves.direction': direction,
              'waves.start_time': 30.0}

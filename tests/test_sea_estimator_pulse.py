@@ -40,17 +40,27 @@ def encounter_period(period, speed, gamma):
     return 2.0 * math.pi / abs(w0 - w0 * w0 * speed * math.cos(gamma) / G)
 
 
-def pulse_record(hs, period, gamma, speed, yaw, duration=80.0, first_hit=1.337, decay=1.5):
+def pulse_record(hs, period, gamma, speed, yaw, duration=80.0, first_hit=1.337, decay=1.5,
+                 speed_after=None):
     """(t, quaternion, FLU gyro, FLU specific force) samples of a craft in a pulse sea; the rates
     relax with ``decay`` [1/s] between hits (a stand-in for the hull's damping: smooth, so it
-    changes no step)."""
+    changes no step). ``speed_after`` (t_change, U2): the craft changes speed, as the plant
+    does, the hits then come at the encounter phase omega_0 t - k xi(t) (xi along the travel
+    direction). Returns the record, the encounter period at the start and the phase r(t) [-]
+    on the fine grid (0 at a hit's start)."""
     te = encounter_period(period, speed, gamma)
     v, k, m_frd = pulse_loads(hs, period, gamma)
     df = v / (P.craft_mass + P.craft_heave_added_mass)
     dp, dq = k / P.craft_roll_inertia, -m_frd / P.craft_pitch_inertia
     h = 1.0 / (RATE * FINE)
     tf = np.arange(0.0, duration, h)
-    on = (((tf - first_hit) / te) % 1.0 < 0.1) & (tf >= first_hit)
+    w0 = 2.0 * math.pi / period
+    u = np.full_like(tf, speed)
+    if speed_after is not None:
+        u[tf >= speed_after[0]] = speed_after[1]
+    xi = np.cumsum(u * math.cos(gamma)) * h
+    r_phase = ((w0 * (tf - first_hit) - (w0 * w0 / G) * (xi - np.interp(first_hit, tf, xi))) / (2.0 * math.pi)) % 1.0
+    on = (r_phase < 0.1) & (tf >= first_hit)
     p = np.zeros_like(tf)
     q = np.zeros_like(tf)
     acc = np.zeros_like(tf)
@@ -67,15 +77,16 @@ def pulse_record(hs, period, gamma, speed, yaw, duration=80.0, first_hit=1.337, 
     for j in range(1, int(len(tf) / FINE)):
         i = j * FINE
         fz = G + float(np.mean(acc[i - FINE:i]))
-        out.append((tf[i], quat, (float(p[i]), float(q[i]), 0.0), (0.0, 0.0, fz)))
-    return out, te
+        out.append((tf[i], quat, (float(p[i]), float(q[i]), 0.0), (0.0, 0.0, fz), float(u[i])))
+    return [o[:4] for o in out] if speed_after is None else out, te, (tf, r_phase)
 
 
-def run(record, speed, yaw):
-    est = SeaStateEstimator(P)
-    for t, q, w, f in record:
+def run(record, speed, yaw, estimator=None):
+    est = estimator or SeaStateEstimator(P)
+    for rec in record:
+        t, q, w, f = rec[:4]
         est.add_imu(t, q, w, f)
-        est.add_odom(t, speed, 0.0, yaw)
+        est.add_odom(t, rec[4] if len(rec) > 4 else speed, 0.0, yaw)
         if est.due(t):
             est.update(t)
     return est.current(record[-1][0])
@@ -100,7 +111,7 @@ def test_a_synthetic_pulse_train_reads_as_its_sea(gamma_deg, yaw_deg):
     """Hs 1.1 m, T 6.5 s at 5 m/s: the estimate gives Hs, the wave's own period and its ENU
     travel direction (beta = psi - gamma) within 5 %, 1 % and 3 deg, and the phase lock."""
     gamma, yaw = math.radians(gamma_deg), math.radians(yaw_deg)
-    rec, te = pulse_record(1.1, 6.5, gamma, 5.0, yaw)
+    rec, te, _ = pulse_record(1.1, 6.5, gamma, 5.0, yaw)
     e = run(rec, 5.0, yaw)
     assert e is not None and e.phase_ok and e.status.startswith('pulse'), e
     assert e.encounter_period == pytest.approx(te, rel=0.01)
@@ -113,8 +124,26 @@ def test_a_synthetic_pulse_train_reads_as_its_sea(gamma_deg, yaw_deg):
 def test_an_overtaking_following_sea_is_reported_ambiguous():
     """gamma 0 (following), T 6 s at 5 m/s: the Doppler relation has more than one wave for the
     encounter period the train shows; the pulse model has no wavenumber to choose and says so."""
-    rec, _te = pulse_record(1.0, 6.0, 0.0, 5.0, 0.0, duration=90.0)
+    rec, _te, _ = pulse_record(1.0, 6.0, 0.0, 5.0, 0.0, duration=90.0)
     e = run(rec, 5.0, 0.0)
     assert e is not None and e.phase_ok
     assert e.ambiguous and e.status == 'pulse ambiguous' and e.candidates >= 2
     assert abs(math.degrees(wrap_angle(e.wave_direction))) < 3.0
+
+
+def test_the_phase_and_the_sea_hold_when_the_craft_slows():
+    """Head sea Hs 1.1 m, T 6.5 s; at t = 70 s the craft slows from 5 to 2.5 m/s (a rough-sea mode
+    does), so the encounter period goes from 4.35 to 5.24 s: the tracker keeps the lock in the
+    wave's frame, the phase at the end is within 0.02 of a period of the hits and the sea within
+    5 % / 1 %."""
+    rec, _te, (tf, r_true) = pulse_record(1.1, 6.5, math.pi, 5.0, 0.0, duration=110.0, speed_after=(70.0, 2.5))
+    est = SeaStateEstimator(P)
+    e = run(rec, None, 0.0, est)
+    t_end = rec[-1][0]
+    assert e is not None and e.phase_ok and e.status == 'pulse', e
+    assert e.wave_height == pytest.approx(1.1, rel=0.05)
+    assert e.wave_period == pytest.approx(6.5, rel=0.01)
+    err = ((est.phase(t_end) - float(np.interp(t_end, tf, r_true)) + 0.5) % 1.0) - 0.5
+    assert abs(err) < 0.02
+    assert e.encounter_period == pytest.approx(2 * math.pi / (2 * math.pi / 6.5 + (2 * math.pi / 6.5) ** 2 * 2.5 / G),
+                                               rel=0.02)

@@ -1,7 +1,8 @@
 # Issue 4 acceptance: head sea (pulse model, Hs 1.2 m, T 6 s, waves travelling West against
 # a lead going East): throttle during the hit window of each encounter at most 30 % of the
 # throttle between waves, judged on the worst encounter (the largest throttle in the hit
-# window over the mean between the waves of that encounter), as the pure test does.
+# window over the mean between the waves of that encounter), as the pure test does, from when
+# the autopilot first read a rough sea (commands.judged_from_t).
 name: head_sea
 description: straight lead East at 5 m/s into pulse waves Hs 1.2 m, T 6 s, travelling West
 # On estimates (sea_state_source: estimator): the thesis's pulse barely moves the craft (its heave

@@ -54,6 +54,13 @@ Method (every update, over the last ``window`` s of valid samples):
    per cycle over ``phase_cycles`` periods fitted by a line t_n = t_0 + n T_e give the phase
    (r = 0 at an onset), published when the chain is regular, sharp and large enough
    (``pulse_max_residual``, ``pulse_max_height_cv``, ``pulse_min_sharpness``, ``pulse_min_jump``).
+   Once a pulse sea has been read (8), the onsets are timed in the wave's frame instead:
+   tau = t - (k / omega_0) xi(t), xi the craft's position along the travel direction
+   (dead-reckoned from the odometry's ground velocity), which runs at the wave's own period
+   whatever the craft does (the rough-sea modes slow it at each hit or turn it, and the train
+   then no longer repeats at one encounter period); the same chain and line fit, on tau, give
+   the phase r = (tau(now) - tau_last) / T mod 1 and T itself (no Doppler to undo). Where that
+   fails the sea is dropped and the tracker starts again on t.
 8. Pulse measurement model (deviation: a real craft never meets the thesis's idealised pulse;
    such a sea can only be read through the model that defines it, as the spectral path reads
    irregular seas through linear wave theory). When the onset tracker holds a train, the
@@ -819,7 +826,6 @@ class SeaStateEstimator:
             u_al = od[1] * math.cos(self._phase_warp[1]) + od[2] * math.sin(self._phase_warp[1])
             we = abs(w_fit - (w_fit * w_fit / p.g) * u_al)
             est.encounter_period = TWO_PI / we if we > 0.0 else None
-            est.phase_reason = 'pulse train (wave frame)'
         self._pulse_sea = self._measure_pulse_sea(t_onset[sel_k], te_fit, res_cyc)
         return True
 

@@ -388,6 +388,9 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
                   'matched': len(offs), 'max_offset_m': _f(max(offs)) if offs else None,
                   'mean_offset_m': _f(np.mean(offs)) if offs else None, 'list': matched}
 
+    # the autopilot first read a rough sea: its sea mode a wave sector (None: never)
+    sea_read = next((float(tt) for tt, mode in ser.sea_mode if mode in SECTORS), None)
+
     # attitude
     att = {}
     if len(craft):
@@ -397,7 +400,15 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
 
     # waves: the plant's counters (last values)
     plant_diag = [(tt, kv) for tt, name, kv in ser.diagnostics if name.split('/')[-1] in ('plant', 'mavlink_vehicle')]
-    w = {'hits_total': None, 'hits_by_sector': {}}
+    w = {'hits_total': None, 'hits_by_sector': {}, 'sea_read_t': _f(sea_read) if sea_read is not None else None}
+    if plant_diag and sea_read is not None:
+        # hits met after the autopilot first read a rough sea (its mode a wave sector): what its
+        # strategy is answerable for; the counters of the first plant diagnostics at or after then
+        first = next((kv for tt, kv in plant_diag if tt >= sea_read), None)
+        if first is not None:
+            last = plant_diag[-1][1]
+            w['hits_after_sea_read'] = {s: int(float(last[f'wave_hits_{s}'])) - int(float(first[f'wave_hits_{s}']))
+                                        for s in SECTORS if f'wave_hits_{s}' in last and f'wave_hits_{s}' in first}
     if plant_diag:
         last = plant_diag[-1][1]
         if 'wave_hits' in last:
@@ -433,8 +444,11 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
             cm['throttle_hit_ratio'] = _f(ser.throttle[hit, 1].mean() / tb) if tb > 1e-6 else None
         # per encounter, as tests/test_closed_loop_acceptance.py judges the pure mission: the largest
         # throttle in the hit window over the mean between the waves of the same encounter; complete
-        # encounters only, from 10 s after the waves start (the craft settles into its strategy)
-        settle = (wave_start_time or 0.0) + 10.0
+        # encounters only, from 10 s after the waves start (the craft settles into its strategy), and
+        # not before the autopilot first read a rough sea (on estimates the estimator reads a pulse
+        # sea from the onsets of its first hits; truth-fed that is at the waves' start)
+        settle = max((wave_start_time or 0.0) + 10.0, sea_read if sea_read is not None else -math.inf)
+        cm['judged_from_t'] = _f(settle)
         sel = ok & (ser.throttle[:, 0] >= settle)
         ph_s, thr_s = ph[sel], ser.throttle[sel, 1]
         ratios = []
