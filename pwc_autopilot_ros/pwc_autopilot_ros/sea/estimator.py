@@ -821,11 +821,8 @@ class SeaStateEstimator:
         if self._phase_warp is None:
             est.encounter_period = te_fit
         else:
-            # te_fit is the wave's own period; the encounter period at the craft's last velocity
-            od = self._odom[-1]
-            u_al = od[1] * math.cos(self._phase_warp[1]) + od[2] * math.sin(self._phase_warp[1])
-            we = abs(w_fit - (w_fit * w_fit / p.g) * u_al)
-            est.encounter_period = TWO_PI / we if we > 0.0 else None
+            # te_fit is the wave's own period; the encounter period is the last one met
+            est.encounter_period = float(t_onset[sel_k][-1] - t_onset[sel_k][-2])
         self._pulse_sea = self._measure_pulse_sea(t_onset[sel_k], te_fit, res_cyc)
         return True
 
