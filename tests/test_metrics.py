@@ -146,16 +146,17 @@ def test_expectations():
 
 
 def test_leash_status_advice_holds_and_way_made_good_over_the_advice():
-    """leash_status: from advice_after on, the mean advised lead speed and the fraction of reports
-    saying the leash holds (reference_generator's /diagnostics), and the craft's way made good
+    """leash_status: from advice_after on, the mean advised lead speed and the fraction of leash/status
+    messages saying the leash holds (not /diagnostics, on the wall clock), and the craft's way made good
     toward the lead as a fraction of the advice. A lead at 5 m/s, a craft at 3 m/s, advice 2.7."""
     t = np.arange(0, 100, 0.1)
     lead = _lead(t, 30 + 5 * t, 0 * t)
     craft = _craft(t, 3 * t, 0 * t, u=3.0)
-    diags = [(float(tt), '/reference_generator', {'max_lead_speed': '2.7', 'leash_holds': str(tt < 60.0)})
-             for tt in np.arange(0, 100, 1.0)]
-    diags += [(float(tt), '/plant', {'max_lead_speed': '9.9'}) for tt in np.arange(0, 100, 1.0)]   # not it
-    m = compute_metrics(MissionSeries(craft=craft, lead=lead, diagnostics=diags), advice_after=50.0)
+    status = [(float(tt), {'max_lead_speed': '2.700', 'leash_holds': 'true' if tt < 60.0 else 'false'})
+              for tt in np.arange(0, 100, 1.0)]
+    diags = [(float(tt), '/reference_generator', {'max_lead_speed': '9.9'}) for tt in np.arange(0, 100, 1.0)]  # not it
+    m = compute_metrics(MissionSeries(craft=craft, lead=lead, leash_status=status, diagnostics=diags),
+                        advice_after=50.0)
     s = m['leash_status']
     assert s['window_start'] == 50.0 and s['reports'] == 50
     assert s['advised_lead_speed_mean'] == pytest.approx(2.7)
@@ -164,5 +165,5 @@ def test_leash_status_advice_holds_and_way_made_good_over_the_advice():
     assert s['made_good_over_advice'] == pytest.approx(3.0 / 2.7, rel=1e-6)
     assert s['lead_speed_mean'] == pytest.approx(5.0)
     # without advice_after the window is the second half of the run
-    assert compute_metrics(MissionSeries(craft=craft, lead=lead, diagnostics=diags))['leash_status'][
+    assert compute_metrics(MissionSeries(craft=craft, lead=lead, leash_status=status))['leash_status'][
         'window_start'] == pytest.approx(49.95)

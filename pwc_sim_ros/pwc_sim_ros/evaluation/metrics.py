@@ -53,6 +53,7 @@ class MissionSeries:
     sea_mode: List[Tuple[float, str]] = field(default_factory=list)
     estop: List[Tuple[float, bool]] = field(default_factory=list)
     diagnostics: List[Tuple[float, str, Dict[str, str]]] = field(default_factory=list)
+    leash_status: List[Tuple[float, Dict[str, str]]] = field(default_factory=list)   # leash/status (t, values)
 
 
 def _stamp(msg) -> float:
@@ -103,6 +104,13 @@ def series_from_messages(messages: Iterable[Tuple[str, float, object]]) -> Missi
             ser.sea_mode.append((t, str(msg.data)))
         elif topic == 'pwc/estop':
             ser.estop.append((t, bool(msg.data)))
+        elif topic == 'leash/status':
+            kv = {str(k.key): str(k.value) for k in msg.values}
+            try:
+                ts = float(kv.get('stamp', t))       # the reference generator's simulated time
+            except ValueError:
+                ts = t
+            ser.leash_status.append((ts, kv))
         elif topic == '/diagnostics':
             for st in msg.status:
                 ser.diagnostics.append((t, str(st.name), {str(kv.key): str(kv.value) for kv in st.values}))
@@ -521,19 +529,20 @@ def compute_metrics(ser: MissionSeries, setpoint: float = 30.0, leash_min: float
 
 
 def _leash_status(ser: MissionSeries, advice_after: Optional[float]) -> dict:
-    """What leash/status told the lead boat from ``advice_after`` on (reference_generator's
-    /diagnostics carry the same fields): the mean followable lead speed it advised, the fraction
-    of reports saying the leash holds, and the way the craft made good toward the lead in the same
-    window, also as a fraction of the advice (issue 14: a lead at the advised speed is kept
-    within 10 %)."""
+    """What leash/status told the lead boat from ``advice_after`` on: the mean followable lead
+    speed it advised, the fraction of its messages saying the leash holds, and the way the craft
+    made good toward the lead in the same window, also as a fraction of the advice (issue 14: a
+    lead at the advised speed is kept within 10 %). From the topic, which the reference generator
+    publishes on simulated time (every ``status_period`` and at each change of ``leash_holds``),
+    so a lockstep run gives the same figures on any load; /diagnostics carry the same fields but
+    run on the wall clock."""
     craft, lead = ser.craft, ser.lead
     out: dict = {'window_start': None, 'reports': 0}
     if len(craft) < 3:
         return out
     t0 = float(advice_after) if advice_after is not None else float(craft[0, 0] + 0.5 * (craft[-1, 0] - craft[0, 0]))
     out['window_start'] = t0
-    rep = [kv for tt, name, kv in ser.diagnostics
-           if tt >= t0 and name.split('/')[-1] == 'reference_generator' and 'max_lead_speed' in kv]
+    rep = [kv for tt, kv in ser.leash_status if tt >= t0 and 'max_lead_speed' in kv]
     out['reports'] = len(rep)
     if rep:
         out['advised_lead_speed_mean'] = _f(np.mean([float(kv['max_lead_speed']) for kv in rep]))

@@ -45,6 +45,7 @@ METRIC_TOPICS = frozenset({
     topics.CMD_THROTTLE, topics.CMD_STEER, topics.ESTOP, topics.WAVE_PHASE, topics.WAVE_HEIGHT,
     topics.WAVE_DIRECTION, topics.DIAGNOSTICS, topics.JET_VENTILATED, topics.LEASH_LEAD,
     topics.TRUTH_WAVE_PHASE, topics.TRUTH_WAVE_HEIGHT, topics.TRUTH_WAVE_DIRECTION, topics.TRUTH_WAVE_PERIOD,
+    topics.LEASH_STATUS,
 })
 
 
