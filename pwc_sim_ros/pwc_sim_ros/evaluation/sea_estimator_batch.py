@@ -163,15 +163,15 @@ def _pulse_main(a) -> int:
                 r.update(phase_errors(r))
                 r.update(errors(r))
                 rows.append(r)
-                te = _fmt(r.get('encounter_period'), '.2f')
+                te = fmt(r.get('encounter_period'), '.2f')
                 line = (f'| {name} | {hs:.1f} | {tp:.1f} | {te} | {r["hits"]} | {r["published"]} | '
-                        f'{_fmt(r["first_published_t"], ".1f")} | {r["missed_after_first"]} | '
-                        f'{_fmt(r["phase_err_max_abs"], ".3f")} | {_fmt(r["phase_err_mean"], "+.3f")} | '
-                        f'{_fmt(r.get("wave_height"), ".2f")} | '
-                        f'{_fmt(None if r["hs_err"] is None else 100 * r["hs_err"], "+.0f")} % | '
-                        f'{_fmt(r.get("wave_period"), ".2f")} | '
-                        f'{_fmt(None if r["tp_err"] is None else 100 * r["tp_err"], "+.0f")} % | '
-                        f'{_fmt(r["dir_err_deg"], "+.0f")} |')
+                        f'{fmt(r["first_published_t"], ".1f")} | {r["missed_after_first"]} | '
+                        f'{fmt(r["phase_err_max_abs"], ".3f")} | {fmt(r["phase_err_mean"], "+.3f")} | '
+                        f'{fmt(r.get("wave_height"), ".2f")} | '
+                        f'{fmt(None if r["hs_err"] is None else 100 * r["hs_err"], "+.0f")} % | '
+                        f'{fmt(r.get("wave_period"), ".2f")} | '
+                        f'{fmt(None if r["tp_err"] is None else 100 * r["tp_err"], "+.0f")} % | '
+                        f'{fmt(r["dir_err_deg"], "+.0f")} |')
                 lines.append(line)
                 print(line, flush=True)
     summary = {'cases': len(rows), 'published': sum(1 for r in rows if r['published']),
@@ -185,16 +185,22 @@ def _pulse_main(a) -> int:
                                        and abs(r['dir_err_deg']) <= 20.0),
                'hs_err_max_abs': max((abs(r['hs_err']) for r in rows if r['hs_err'] is not None), default=None),
                'wall_time_s': round(time.perf_counter() - t0, 1)}
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / 'pulse_table.md').write_text('\n'.join(lines) + '\n')
-    (out / 'pulse_results.json').write_text(json.dumps({'summary': summary, 'rows': rows}, indent=1,
-                                                       default=str))
-    print(json.dumps(summary))
+    write_table(a.out, lines, rows, summary, 'pulse_')
     return 0
 
 
-def _fmt(x, spec):
+def write_table(out_dir, lines, rows, summary, prefix: str = '') -> None:
+    """A table run's files in out_dir: <prefix>table.md (the markdown lines) and <prefix>results.json
+    (summary and rows); the summary is also printed as JSON. Shared with sea_estimator_dds."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / f'{prefix}table.md').write_text('\n'.join(lines) + '\n')
+    (out / f'{prefix}results.json').write_text(json.dumps({'summary': summary, 'rows': rows}, indent=1,
+                                                          default=str))
+    print(json.dumps(summary))
+
+
+def fmt(x, spec):
     return '—' if x is None else format(x, spec)
 
 
@@ -228,13 +234,13 @@ def main(argv=None) -> int:
                 r['heading'] = name
                 r.update(errors(r))
                 rows.append(r)
-                line = (f'| {name} | {hs:.1f} | {tp:.1f} | {_fmt(r.get("wave_height"), ".2f")} | '
-                        f'{_fmt(None if r["hs_err"] is None else 100 * r["hs_err"], "+.0f")} % | '
-                        f'{_fmt(r.get("hs_at_cg"), ".2f")} | '
-                        f'{_fmt(r.get("hs_err_cg") if r.get("hs_err_cg") is None else 100 * r["hs_err_cg"], "+.0f")} % | '
-                        f'{_fmt(r.get("wave_period"), ".2f")} | '
-                        f'{_fmt(None if r["tp_err"] is None else 100 * r["tp_err"], "+.0f")} % | '
-                        f'{_fmt(r["dir_err_deg"], "+.0f")} | {r.get("ambiguous")} |')
+                line = (f'| {name} | {hs:.1f} | {tp:.1f} | {fmt(r.get("wave_height"), ".2f")} | '
+                        f'{fmt(None if r["hs_err"] is None else 100 * r["hs_err"], "+.0f")} % | '
+                        f'{fmt(r.get("hs_at_cg"), ".2f")} | '
+                        f'{fmt(r.get("hs_err_cg") if r.get("hs_err_cg") is None else 100 * r["hs_err_cg"], "+.0f")} % | '
+                        f'{fmt(r.get("wave_period"), ".2f")} | '
+                        f'{fmt(None if r["tp_err"] is None else 100 * r["tp_err"], "+.0f")} % | '
+                        f'{fmt(r["dir_err_deg"], "+.0f")} | {r.get("ambiguous")} |')
                 lines.append(line)
                 print(line, flush=True)
     ok = [r for r in rows if None not in (r['hs_err'], r['tp_err'], r['dir_err_deg'])]
@@ -249,11 +255,7 @@ def main(argv=None) -> int:
         'dir_err_max_abs_deg': max((abs(r['dir_err_deg']) for r in ok), default=None),
         'wall_time_s': round(time.perf_counter() - t0, 1),
     }
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / 'table.md').write_text('\n'.join(lines) + '\n')
-    (out / 'results.json').write_text(json.dumps({'summary': summary, 'rows': rows}, indent=1, default=str))
-    print(json.dumps(summary))
+    write_table(a.out, lines, rows, summary)
     return 0
 
 

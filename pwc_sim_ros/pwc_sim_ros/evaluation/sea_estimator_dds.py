@@ -30,7 +30,7 @@ from pwc_msgs_py import topics
 from pwc_msgs_py.frames import wrap_angle
 
 from .graph_processes import EXECUTABLES, NodeProcess, free_domain, param_args, ros_env
-from .sea_estimator_batch import HEADINGS, errors
+from .sea_estimator_batch import HEADINGS, errors, fmt, run_case, write_table
 
 PARTICIPANTS = ('sea_state_estimator', 'surge_controller', 'heading_controller')
 PROBE = 'sea_table_probe'
@@ -150,17 +150,16 @@ def main(argv=None) -> int:
             r = run_dds_case(hs, tp, HEADINGS[name], a.duration, seed=a.seed, rtf=a.rtf)
             r['heading'] = name
             r.update(errors(r))
-            line = (f'| {name} | {hs:.1f} | {tp:.1f} | {_fmt(r["wave_height"], ".2f")} | '
-                    f'{_fmt(r["hs_err"], "+.0%")} | {_fmt(r["wave_period"], ".2f")} | '
-                    f'{_fmt(r["tp_err"], "+.0%")} | {_fmt(r["dir_err_deg"], "+.0f")} |')
+            line = (f'| {name} | {hs:.1f} | {tp:.1f} | {fmt(r["wave_height"], ".2f")} | '
+                    f'{fmt(r["hs_err"], "+.0%")} | {fmt(r["wave_period"], ".2f")} | '
+                    f'{fmt(r["tp_err"], "+.0%")} | {fmt(r["dir_err_deg"], "+.0f")} |')
             if a.compare_batch:
-                from .sea_estimator_batch import run_case
                 b = run_case('irregular', hs, tp, HEADINGS[name], a.duration, seed=a.seed)
                 eb = errors(b)
                 r['batch'] = {k: b.get(k) for k in ('wave_height', 'wave_period', 'wave_direction')}
                 r['batch'].update(eb)
-                line += (f' {_fmt(b.get("wave_height"), ".2f")} / {_fmt(b.get("wave_period"), ".2f")} / '
-                         f'{_fmt(eb["dir_err_deg"], "+.0f")} |')
+                line += (f' {fmt(b.get("wave_height"), ".2f")} / {fmt(b.get("wave_period"), ".2f")} / '
+                         f'{fmt(eb["dir_err_deg"], "+.0f")} |')
             line += f' {r["wall_s"]:.0f}{"" if r["finished"] else " (not finished)"} |'
             rows.append(r)
             lines.append(line)
@@ -174,16 +173,8 @@ def main(argv=None) -> int:
         'dir_err_max_abs_deg': max((abs(r['dir_err_deg']) for r in est if r['dir_err_deg'] is not None),
                                    default=None),
         'wall_time_s': round(time.monotonic() - t0, 1)}
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / 'table.md').write_text('\n'.join(lines) + '\n')
-    (out / 'results.json').write_text(json.dumps({'summary': summary, 'rows': rows}, indent=1, default=str))
-    print(json.dumps(summary))
+    write_table(a.out, lines, rows, summary)
     return 0
-
-
-def _fmt(x, spec):
-    return '—' if x is None else format(x, spec)
 
 
 if __name__ == '__main__':
