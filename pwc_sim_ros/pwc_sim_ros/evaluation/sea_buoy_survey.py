@@ -34,9 +34,8 @@ from pwc_msgs_py.frames import enu_yaw_to_ned_yaw, quaternion_from_euler, wrap_a
 
 from pwc_autopilot_ros.sea.estimator import SeaEstimatorParams, SeaStateEstimator
 from pwc_sim_ros.evaluation.sea_estimator_batch import HEADINGS
+from pwc_sim_ros.physics.imu import ImuParameters
 from pwc_sim_ros.physics.waves import IrregularWaves
-
-IMU_RATE = 50.0          # Hz: the simulated SBG Ellipse2-D's rate (physics.imu.ImuParameters.rate)
 
 
 def buoy_run(height: float, period: float, gamma_deg: float, seed: int, speed: float = 5.0,
@@ -46,7 +45,8 @@ def buoy_run(height: float, period: float, gamma_deg: float, seed: int, speed: f
     (sea_estimator_batch.HEADINGS); returns the final estimate and the truth."""
     beta_enu = math.radians(gamma_deg)                       # course 0 (East): beta - psi = gamma
     sea = IrregularWaves(1, height, period, enu_yaw_to_ned_yaw(beta_enu), seed=seed)
-    t = np.arange(0.0, duration + 0.5 / IMU_RATE, 1.0 / IMU_RATE)
+    rate = ImuParameters().rate                              # Hz: the simulated SBG Ellipse2-D's rate
+    t = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
     north, east = np.zeros_like(t), speed * t                # NED position of the point [m]
     kn = sea.wave_number * np.cos(sea.component_direction)   # NED wavenumber components [rad/m]
     ke = sea.wave_number * np.sin(sea.component_direction)
