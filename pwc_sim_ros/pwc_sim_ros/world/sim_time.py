@@ -345,13 +345,12 @@ def lockstep_round(node, master: LockstepMaster, sim_time: SimulatedTime, steps:
     log = node.get_logger()
     if waiting and sim_time.started_without_subscribers:
         log.warning('clock_wait_subscribers not reached; starting simulated time anyway')
+    m.clock_masters.check(node, wall, diag, 'this run is not in lockstep any more')
     if m.tick_ns is None:
         begin()
         m.send(steps * dt_ns, wall)
         diag.set('lockstep_state', 'running')
-        diag.set('lockstep_clock_masters', m.clock_masters.most)
         return
-    m.clock_masters.check(node, wall, diag, 'this run is not in lockstep any more')
     for name in m.check(wall):
         key = name.strip('/').replace('/', '_')
         diag.count('lockstep_late')
