@@ -29,10 +29,10 @@ def test_closed_form_equals_strip_integration(v, r):
 def test_no_pure_sway_moment_and_the_pure_sway_drag_is_table3s():
     v = np.linspace(-2.0, 2.0, 9)
     assert np.allclose(crossflow_moment(v, 0.0 * v, HULL), 0.0)        # fore-aft symmetric lateral plane
-    assert np.allclose(crossflow_sway_force(v, 0.0 * v, HULL), 0.0)    # pure sway left to Table 3's c_sway
+    assert np.allclose(crossflow_sway_force(v, 0.0 * v, HULL), 0.0)    # pure sway left to Table 3's quadratic sway term
     craft = CraftParameters()
     pure_sway = HULL.crossflow_coefficient * HULL.length             # 1/2 rho T C_d L [N s^2/m^2]
-    assert craft.quadratic_damping(craft.c_sway) == pytest.approx(pure_sway, rel=0.25)
+    assert craft.sway_damping_quadratic == pytest.approx(pure_sway, rel=0.25)
 
 
 def test_moment_opposes_the_yaw_and_is_at_least_the_pure_yaw_moment():

@@ -35,6 +35,9 @@ Deviations from the thesis (see docs/plant.md and docs/deviations.md, '## Plant 
 * The surge (eq. 53), yaw (eq. 54) damping and the jet constants (eq. 55-56) are
   re-fitted to Tables 4-5 (the thesis left them loose); yaw damping has a linear
   term proportional to the surge speed (N_r scales with U in Fossen's models).
+* Damping coefficients in SI: Table 3's products -c rho/2, which the thesis took with rho = 1.0025
+  read in kg/L, are the coefficients themselves (``surge_drag_coefficient``, ``*_damping_quadratic``),
+  each with its reading as a drag coefficient in sea water; no density in kg/L enters the plant.
 * Linear damping added in sway, heave, roll, pitch (quadratic alone decays too
   slowly at small amplitude).
 * Roll restoring: the hull's righting curve m g GZ(phi) (``roll_restoring`` = RollRestoring.HULL,
@@ -82,22 +85,42 @@ class CraftParameters:
     # --- restoring eq. 38 / 65-66 ------------------------------------------------------
     gm_transverse: float = 0.625         # GM_T [m], eq. 43/65
     gm_longitudinal: float = 3.47        # GM_L [m], eq. 44/66
-    # --- damping, Table 3 / eq. 52-54 -------------------------------------------------
-    rho_damping: float = 1.0025          # rho [kg/L numerically], Table 3
-    c_surge: float = -270.7             # c_u [-], eq. 53 (Table 3: -440; re-fitted to Table 5)
+    # --- damping, Table 3 / eq. 52-54, in SI (docs/plant.md, "Damping") ----------------------------
+    # Table 3 gives dimensionless c's and the thesis evaluates -c rho/2 with rho = 1.0025 read in kg/L, a
+    # number, not a density.  The coefficients below are those products as the thesis evaluated them: the
+    # plant keeps them because Tables 4-5 are met with them (a fit in effect).  Their physical reading in sea
+    # water (1025 kg/m^3) is a drag area C_d A = 2 d / 1025 and, on the stated reference area of the thesis's
+    # box hull (L 3.35, 2b 1.5, a 0.3 m), a drag coefficient C_d; typical C_d: Hoerner 1965 ("Fluid-Dynamic
+    # Drag", ch. 3: flat plate normal to the flow 1.17 (square) to 1.98 (2-D)), Hoerner's 2-D cross-flow
+    # curve for flat-bottomed ship sections as digitised by Fossen 2021 sec. 6.4 (0.608 at B/2T 2.5, crossflow.py).
+    surge_drag_coefficient: float = 40.706512499999995   # d_u [kg/m], X_D = -d_u u|u|/(1+|u|), eq. 53 with a_l =
+    #                                      a/(1+|u|): 270.7 x 1.0025 / 2 x 0.3 m, Table 5's fit c_u = -270.7 (Table 3:
+    #                                      -440, d_u 66.165) at Table 3's rho 1.0025, a = 0.3 m.  Sea water: C_d A =
+    #                                      0.0794 m^2 / (1+|u|); on the frontal a x 2b = 0.45 m^2, C_d 0.18 at rest,
+    #                                      0.029 at 5 m/s; plausible as a hull's resistance, not as a bluff body's:
+    #                                      with X_u it is 570 N at 5 m/s, R/(m g) = 0.17 (docs/plant.md, "Damping")
     surge_damping_linear: float = 80.0   # X_u [N s/m], linear surge damping (deviation: eq. 53 alone ~ u^2 at low
     #                                      speed gives no finite stopping distance, the craft creeps on for ever;
     #                                      Fossen's low-speed models carry a linear term; 80 N s/m stops it in ~5 s)
-    c_yaw: float = 0.0                   # c_psi [-], eq. 54 read as D_psi = c_psi rho/2 |r| (Table 3: -704; re-fitted: the
-    #                                      fit keeps it at its bound 0, the quadratic yaw damping is the cross-flow's)
+    yaw_damping_quadratic: float = 0.0   # N_r|r| [N m s^2/rad^2], eq. 54 read as D_psi = -c_psi rho/2 |r| (Table 3:
+    #                                      c_psi -704, 352.88); fitted (fit_constants --yaw-only): at its bound 0, the
+    #                                      quadratic yaw damping is the cross-flow's
     yaw_damping_per_speed: float = 109.5   # N_rU [N m s/rad per m/s], linear yaw damping N_rU*U_r*r, U_r = |(u_r, v_r)|
     #                                      (deviation, fitted to Table 4 with the surge and jet constants held)
     yaw_damping_linear: float = 1.0      # N_r0 [N m s/rad], linear yaw damping floor at rest (deviation; the fit sits on
     #                                      its lower bound 1, some linear damping at rest; the fit alone drives it to 0)
-    c_sway: float = -400.0               # c_sway [-], quadratic, Table 3
-    c_heave: float = -400.0              # c_heave [-], quadratic, Table 3
-    c_roll: float = -400.0               # c_roll [-], quadratic, Table 3
-    c_pitch: float = -400.0              # c_pitch [-], quadratic, Table 3
+    sway_damping_quadratic: float = 200.5   # Y_v|v| [N s^2/m^2]: Table 3's 400 x 1.0025 / 2 (c_sway -400).  Sea water:
+    #                                      C_d A = 0.391 m^2; on the lateral plane L x a = 1.005 m^2, C_d 0.39 (on the
+    #                                      hull's L x T, T = 0.2325 m: 0.50); plausible, below Hoerner's 0.608
+    heave_damping_quadratic: float = 200.5  # Z_w|w| [N s^2/m^2]: Table 3's 400 x 1.0025 / 2 (c_heave -400).  Sea water:
+    #                                      C_d A = 0.391 m^2; on the waterplane 2 b L = 5.03 m^2, C_d 0.078: NOT
+    #                                      plausible, 1/15 to 1/25 of a flat plate's; kept (small beside B33 below)
+    roll_damping_quadratic: float = 200.5   # K_p|p| [N m s^2/rad^2]: Table 3's 400 x 1.0025 / 2 (c_roll -400).  Sea
+    #                                      water, as the bottom 2b x L in normal flow: C_d L (2b)^4 / 32 = 0.391 m^5,
+    #                                      C_d 0.74; plausible
+    pitch_damping_quadratic: float = 200.5  # M_q|q| [N m s^2/rad^2]: Table 3's 400 x 1.0025 / 2 (c_pitch -400).  Sea
+    #                                      water, as the bottom in normal flow: C_d 2b L^4 / 32 = 0.391 m^5, C_d 0.066:
+    #                                      NOT plausible (as heave's); kept (small beside B55 below)
     sway_damping_linear: float = 3000.0  # [N s/m], linear sway damping (deviation, hull lateral resistance)
     heave_damping_linear: float = 1500.0  # [N s/m], linear heave damping (deviation, zeta ~ 0.2)
     roll_damping_linear: float = 40.0     # [N m s/rad], linear roll damping (deviation, zeta 0.047 with K_pdot; 0.06 with eq. 48)
@@ -132,7 +155,8 @@ class CraftParameters:
     @classmethod
     def thesis_table3(cls) -> "CraftParameters":
         """The thesis's uncalibrated Table 3 / eq. 55-56 constants, for comparison only."""
-        return cls(c_surge=-440.0, c_yaw=-704.0, yaw_damping_per_speed=0.0, yaw_damping_linear=0.0)
+        return cls(surge_drag_coefficient=66.16499999999999, yaw_damping_quadratic=352.88,   # c_u -440, c_psi -704
+                   yaw_damping_per_speed=0.0, yaw_damping_linear=0.0)
 
     def with_(self, **changes) -> "CraftParameters":
         return replace(self, **changes)
@@ -204,11 +228,6 @@ class CraftParameters:
         return self.mass * self.gravity * self.gm_longitudinal
 
     @property
-    def surge_drag_coefficient(self) -> float:
-        """d_u [kg/m]: surge drag X_D = d_u u|u| / (1+|u|) = -c_u rho/2 u^2 a_l, a_l = a/(1+|u|), eq. 53."""
-        return -self.c_surge * self.rho_damping / 2.0 * self.draught
-
-    @property
     def lateral_force_depth(self) -> float:
         """z_h [m]: depth below G at which the hull's lateral force (sway damping and cross-flow) acts:
         the centre of lateral resistance at half the draught, KG - T/2 = 0.34 - 0.116 = 0.224 m."""
@@ -224,10 +243,6 @@ class CraftParameters:
     def crossflow_coefficient(self) -> float:
         """1/2 rho T C_d [kg/m^2] of the cross-flow integrals (crossflow.py): N_cf = -this * I_N(v, r)."""
         return 0.5 * self.crossflow_rho * self.crossflow_draught * self.crossflow_cd
-
-    def quadratic_damping(self, c: float) -> float:
-        """Quadratic coefficient -c rho/2 (Table 3 numerics) [N s^2/m^2 or N m s^2/rad^2]."""
-        return -c * self.rho_damping / 2.0
 
     def jet_velocity(self, throttle: float) -> float:
         """v_2 [m/s] for a throttle fraction (eq. 56 with a fitted throttle map, deviation).

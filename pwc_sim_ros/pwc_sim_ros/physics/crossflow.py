@@ -28,7 +28,7 @@ sum).  With w = min(|v|, a |r|):
 (w = |v| when the zero of the cross-flow, x = -v / r, lies on the hull; w = a |r| when it does not).
 I_N is odd in r and even in v: a pure sway gives no cross-flow yaw moment on a fore-aft symmetric
 lateral plane, a pure yaw r gives N = -1/2 rho T C_d a^4 r |r| / 2.  I_Y(v, 0) = 2 a v |v| is the pure
-sway drag, which Table 3's quadratic sway term (c_sway) already is; see ``crossflow_sway_force``.
+sway drag, which Table 3's quadratic sway term (sway_damping_quadratic) already is; see ``crossflow_sway_force``.
 
 The hull (``derive_from_hull``)
 -------------------------------
@@ -101,7 +101,7 @@ def crossflow_moment(v, r, craft) -> np.ndarray:
 
 def crossflow_sway_force(v, r, craft) -> np.ndarray:
     """The yaw-dependent part of Y_cf [N]: Y_cf(v, r) - Y_cf(v, 0).  The pure-sway part
-    -1/2 rho T C_d L v |v| is Table 3's quadratic sway damping (c_sway) and is not added twice."""
+    -1/2 rho T C_d L v |v| is Table 3's quadratic sway damping (sway_damping_quadratic) and is not added twice."""
     a = 0.5 * craft.length
     v = np.asarray(v, float)
     _, i_y = crossflow_integrals(np, v, np.asarray(r, float), a)

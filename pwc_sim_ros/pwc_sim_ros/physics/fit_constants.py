@@ -2,10 +2,11 @@
 
     python -m pwc_sim_ros.physics.fit_constants [--quick] [--yaw-only]
 
-Free parameters (the ones the thesis left loose): c_surge (eq. 53), the jet velocity v_2 of
-the throttle map at 11/22/32 % (eq. 56), jet_thrust_gain (eq. 55), yaw_damping_per_speed,
-yaw_damping_linear and c_yaw (eq. 54 + speed-scaled term).  Everything else is fixed at
-the thesis values.  The shipped yaw constants come from ``--yaw-only`` (N_rU, N_r0, c_yaw free;
+Free parameters (the ones the thesis left loose): surge_drag_coefficient d_u (eq. 53), the jet velocity
+v_2 of the throttle map at 11/22/32 % (eq. 56), jet_thrust_gain (eq. 55), yaw_damping_per_speed,
+yaw_damping_linear and yaw_damping_quadratic (eq. 54 + speed-scaled term), all in SI (d_u = -c_u rho/2 a and
+N_r|r| = -c_psi rho/2 of Table 3's c's at its rho 1.0025, craft_parameters.py).  Everything else is fixed at
+the thesis values.  The shipped yaw constants come from ``--yaw-only`` (N_rU, N_r0, N_r|r| free;
 the surge and jet constants held): with the SI added mass, the jet steering by momentum and the
 cross-flow drag (craft_parameters.py) the yaw constants alone meet Table 4, so the surge constants,
 and with them the coast the leash's stopping model rests on, stay as Table 5 fitted them
@@ -27,24 +28,27 @@ from scipy.optimize import least_squares
 from pwc_sim_ros.physics.craft_parameters import CraftParameters
 from pwc_sim_ros.physics.identification import NOMOTO_TARGETS, SURGE_TARGETS, identify_nomoto, identify_surge
 
-FREE = ('c_surge', 'jet_v2_011', 'jet_v2_022', 'jet_v2_032', 'jet_thrust_gain',
-        'yaw_damping_per_speed', 'yaw_damping_linear', 'c_yaw')
-LOWER = (-5000.0, 2.6, 4.1, 6.1, 0.5, 0.0, 1.0, -2000.0)    # N_r0 >= 1: some linear yaw damping at rest
-UPPER = (-50.0, 40.0, 50.0, 60.0, 200.0, 1000.0, 500.0, 0.0)
+FREE = ('surge_drag_coefficient', 'jet_v2_011', 'jet_v2_022', 'jet_v2_032', 'jet_thrust_gain',
+        'yaw_damping_per_speed', 'yaw_damping_linear', 'yaw_damping_quadratic')
+# d_u [kg/m] in [7.5, 750] and N_r|r| [N m s^2/rad^2] in [0, 1000]: Table 3's c_u in [-5000, -50] and c_psi in
+# [-2000, 0] at its rho 1.0025 (a = 0.3 m); N_r0 >= 1: some linear yaw damping at rest
+LOWER = (7.5, 2.6, 4.1, 6.1, 0.5, 0.0, 1.0, 0.0)
+UPPER = (750.0, 40.0, 50.0, 60.0, 200.0, 1000.0, 500.0, 1000.0)
 KNOT_THROTTLES = (0.11, 0.22, 0.32)
 
 
 def get_free(craft: CraftParameters):
     knots = dict(craft.jet_velocity_knots)
-    return [craft.c_surge, knots[0.11], knots[0.22], knots[0.32], craft.jet_thrust_gain,
-            craft.yaw_damping_per_speed, craft.yaw_damping_linear, craft.c_yaw]
+    return [craft.surge_drag_coefficient, knots[0.11], knots[0.22], knots[0.32], craft.jet_thrust_gain,
+            craft.yaw_damping_per_speed, craft.yaw_damping_linear, craft.yaw_damping_quadratic]
 TOL_SPEED, TOL_TD, TOL_K, TOL_T = 0.05, 0.20, 0.10, 0.25
 
 
 def craft_from(x, base: CraftParameters) -> CraftParameters:
     x = [float(v) for v in x]
-    return base.with_(c_surge=x[0], jet_velocity_knots=tuple(zip(KNOT_THROTTLES, x[1:4])),
-                      jet_thrust_gain=x[4], yaw_damping_per_speed=x[5], yaw_damping_linear=x[6], c_yaw=x[7])
+    return base.with_(surge_drag_coefficient=x[0], jet_velocity_knots=tuple(zip(KNOT_THROTTLES, x[1:4])),
+                      jet_thrust_gain=x[4], yaw_damping_per_speed=x[5], yaw_damping_linear=x[6],
+                      yaw_damping_quadratic=x[7])
 
 
 def evaluate(craft: CraftParameters, both_signs: bool = False) -> dict:
@@ -75,7 +79,7 @@ def residuals(x, base):
     return np.where(np.isfinite(res), res, 1e3)
 
 
-YAW_ONLY = (5, 6, 7)     # indices of FREE: yaw_damping_per_speed, yaw_damping_linear, c_yaw
+YAW_ONLY = (5, 6, 7)     # indices of FREE: yaw_damping_per_speed, yaw_damping_linear, yaw_damping_quadratic
 
 
 def fit(base: CraftParameters, x0=None, max_nfev: int = 200, free=None):
@@ -104,7 +108,7 @@ def main(argv=None):
     ap.add_argument('--from-thesis', action='store_true', help='start from the thesis Table 3 constants')
     ap.add_argument('--max-nfev', type=int, default=200)
     ap.add_argument('--yaw-only', action='store_true',
-                    help='fit only the yaw constants (N_rU, N_r0, c_yaw), surge and jet held: how the shipped set was found')
+                    help='fit only the yaw constants (N_rU, N_r0, N_r|r|), surge and jet held: how the shipped set was found')
     args = ap.parse_args(argv)
     shipped = CraftParameters()
     if not args.quick:
@@ -112,7 +116,7 @@ def main(argv=None):
         x0 = None
         if args.from_thesis:   # thesis damping, sqrt throttle map of eq. 56 with p_1 = p_2 (1 + 9 u)
             v9 = [math.sqrt(2 * start.ambient_pressure * 9.0 * t / start.rho) for t in KNOT_THROTTLES]
-            x0 = [-440.0] + v9 + [start.jet_thrust_gain, 50.0, 0.0, -704.0]
+            x0 = [start.surge_drag_coefficient] + v9 + [start.jet_thrust_gain, 50.0, 0.0, start.yaw_damping_quadratic]
         sol = fit(start, x0, args.max_nfev, YAW_ONLY if args.yaw_only else None)
         fitted = craft_from(sol.x, shipped)
         print('# fitted (least squares, cost %.4g, %d evaluations, %s)' % (sol.cost, sol.nfev, sol.message))

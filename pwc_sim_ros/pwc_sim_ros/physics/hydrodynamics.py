@@ -69,10 +69,10 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     """D(nu_r) nu_r, (n,6) [N, N m] (eq. 52-54, Table 3, read as documented in docs/plant.md).
 
     surge: d_u u|u|/(1+|u|)            (eq. 53 as the drag force, a_l = a/(1+|u|))
-    yaw:   (N_r0 + N_rU U - c_psi rho/2 |r|) r, U = sqrt(u^2 + v^2) (speed through water)   (eq. 54 as D_psi r plus a speed-scaled linear term)
-    sway, heave, roll, pitch: (d_lin - c rho/2 |x|) x   (Table 3 quadratic plus linear)
+    yaw:   (N_r0 + N_rU U + N_r|r| |r|) r, U = sqrt(u^2 + v^2) (speed through water)   (eq. 54 as D_psi r plus a speed-scaled linear term)
+    sway, heave, roll, pitch: (d_lin + d_quad |x|) x   (Table 3 quadratic, ``*_damping_quadratic``, plus linear)
     cross-flow (Fossen 2021 sec. 6.4, crossflow.py): minus N_cf(v, r) in yaw; minus the yaw-dependent
-    part Y_cf(v, r) - Y_cf(v, 0) in sway (its pure-sway part is Table 3's c_sway term above).
+    part Y_cf(v, r) - Y_cf(v, 0) in sway (its pure-sway part is Table 3's quadratic sway term above).
     Roll also carries the moment of that lateral force about G, applied ``lateral_force_depth`` below it.
     """
     nu_r = np.atleast_2d(nu_r)
@@ -80,12 +80,12 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     c = craft
     out = np.empty_like(nu_r)
     out[:, 0] = c.surge_drag_coefficient * u * np.abs(u) / (1.0 + np.abs(u)) + c.surge_damping_linear * u
-    out[:, 1] = (c.sway_damping_linear + c.quadratic_damping(c.c_sway) * np.abs(v)) * v
-    out[:, 2] = (c.heave_damping_linear + c.quadratic_damping(c.c_heave) * np.abs(w)) * w
-    out[:, 3] = (c.roll_damping_linear + c.quadratic_damping(c.c_roll) * np.abs(p)) * p
-    out[:, 4] = (c.pitch_damping_linear + c.quadratic_damping(c.c_pitch) * np.abs(q)) * q
+    out[:, 1] = (c.sway_damping_linear + c.sway_damping_quadratic * np.abs(v)) * v
+    out[:, 2] = (c.heave_damping_linear + c.heave_damping_quadratic * np.abs(w)) * w
+    out[:, 3] = (c.roll_damping_linear + c.roll_damping_quadratic * np.abs(p)) * p
+    out[:, 4] = (c.pitch_damping_linear + c.pitch_damping_quadratic * np.abs(q)) * q
     out[:, 5] = (c.yaw_damping_linear + c.yaw_damping_per_speed * np.hypot(u, v)
-                 + c.quadratic_damping(c.c_yaw) * np.abs(r)) * r - crossflow_moment(v, r, c)
+                 + c.yaw_damping_quadratic * np.abs(r)) * r - crossflow_moment(v, r, c)
     out[:, 1] -= crossflow_sway_force(v, r, c)
     out[:, 3] -= c.lateral_force_depth * out[:, 1]     # the hull's lateral force acts z_h below G: K = -z_h Y
     return out

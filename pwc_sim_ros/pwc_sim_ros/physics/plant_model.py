@@ -73,11 +73,11 @@ class _Constants:
         self.yaw_pq = iyy - ixx                # C_RB row 6 (C_A row 6 zeroed)
         self.d_u = c.surge_drag_coefficient
         self.du1 = c.surge_damping_linear
-        self.dv1, self.dv2 = c.sway_damping_linear, c.quadratic_damping(c.c_sway)
-        self.dw1, self.dw2 = c.heave_damping_linear, c.quadratic_damping(c.c_heave)
-        self.dp1, self.dp2 = c.roll_damping_linear, c.quadratic_damping(c.c_roll)
-        self.dq1, self.dq2 = c.pitch_damping_linear, c.quadratic_damping(c.c_pitch)
-        self.dr0, self.drU, self.dr2 = c.yaw_damping_linear, c.yaw_damping_per_speed, c.quadratic_damping(c.c_yaw)
+        self.dv1, self.dv2 = c.sway_damping_linear, c.sway_damping_quadratic
+        self.dw1, self.dw2 = c.heave_damping_linear, c.heave_damping_quadratic
+        self.dp1, self.dp2 = c.roll_damping_linear, c.roll_damping_quadratic
+        self.dq1, self.dq2 = c.pitch_damping_linear, c.pitch_damping_quadratic
+        self.dr0, self.drU, self.dr2 = c.yaw_damping_linear, c.yaw_damping_per_speed, c.yaw_damping_quadratic
         self.kz, self.ktheta = c.heave_stiffness, c.pitch_stiffness
         curve = c.righting_curve()
         self.roll_moment, self.roll_moment_scalar = curve.moment, curve.moment_scalar
