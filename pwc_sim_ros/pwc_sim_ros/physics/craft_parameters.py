@@ -114,13 +114,15 @@ class CraftParameters:
     #                                      hull's L x T, T = 0.2325 m: 0.50); plausible, below Hoerner's 0.608
     heave_damping_quadratic: float = 200.5  # Z_w|w| [N s^2/m^2]: Table 3's 400 x 1.0025 / 2 (c_heave -400).  Sea water:
     #                                      C_d A = 0.391 m^2; on the waterplane 2 b L = 5.03 m^2, C_d 0.078: NOT
-    #                                      plausible, 1/15 to 1/25 of a flat plate's; kept (small beside the linear heave damping below)
+    #                                      plausible, 1/15 to 1/25 of a flat plate's; kept (small beside the
+    #                                      linear heave damping below)
     roll_damping_quadratic: float = 200.5   # K_p|p| [N m s^2/rad^2]: Table 3's 400 x 1.0025 / 2 (c_roll -400).  Sea
     #                                      water, as the bottom 2b x L in normal flow: C_d L (2b)^4 / 32 = 0.391 m^5,
     #                                      C_d 0.74; plausible
     pitch_damping_quadratic: float = 200.5  # M_q|q| [N m s^2/rad^2]: Table 3's 400 x 1.0025 / 2 (c_pitch -400).  Sea
     #                                      water, as the bottom in normal flow: C_d 2b L^4 / 32 = 0.391 m^5, C_d 0.066:
-    #                                      NOT plausible (as heave's); kept (small beside the linear pitch damping below at rates under 1.5 rad/s)
+    #                                      NOT plausible (as heave's); kept (small beside the linear pitch
+    #                                      damping below at rates under 1.5 rad/s)
     sway_damping_linear: float = 3000.0  # [N s/m], linear sway damping (deviation, hull lateral resistance)
     heave_damping_linear: float = 1500.0  # [N s/m], linear heave damping (deviation, zeta ~ 0.2)
     roll_damping_linear: float = 40.0     # [N m s/rad], linear roll damping (deviation, zeta 0.047 with K_pdot; 0.06 with eq. 48)
