@@ -27,7 +27,7 @@
       phase_harmonics: 4
       hit_lead: 0.05
       pulse_search: 100.0  # [s]
-      pulse_cycles: 5.0
+      pulse_cycles: 5
       pulse_threshold: 0.6
       pulse_lag_ratio: 0.8
       pulse_max_residual: 0.02  # [period]

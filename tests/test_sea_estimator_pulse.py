@@ -149,13 +149,13 @@ def test_the_phase_and_the_sea_hold_when_the_craft_slows():
                                                rel=0.02)
 
 
-@pytest.mark.parametrize('cycles', sorted({2, 3, 4, int(P.pulse_cycles)}), ids=lambda n: f'pulse_cycles={n}')
+@pytest.mark.parametrize('cycles', sorted({2, 3, 4, P.pulse_cycles}), ids=lambda n: f'pulse_cycles={n}')
 def test_the_sea_is_read_once_the_chain_of_onsets_is_complete(cycles):
     """Calm water, then a beam pulse sea (Hs 1.2 m, T 6 s at 5 m/s: T_e 6 s) whose first hit comes
     after the estimator's min_window: no sea and no phase before the onset of hit pulse_cycles + 1
     (the chain the onset tracker fits), and the sea (status pulse, Hs 15 %, T 10 %, direction
     20 deg) with the phase at the first update after it."""
-    params = SeaEstimatorParams(pulse_cycles=float(cycles))
+    params = SeaEstimatorParams(pulse_cycles=cycles)
     gamma, yaw, first = math.radians(-90.0), math.radians(20.0), P.min_window + 5.3
     te = encounter_period(6.0, 5.0, gamma)
     rec, _te, _ = pulse_record(1.2, 6.0, gamma, 5.0, yaw, duration=first + (cycles + 1.5) * te, first_hit=first)

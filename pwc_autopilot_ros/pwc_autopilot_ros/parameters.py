@@ -406,7 +406,7 @@ _ESTIMATOR_ROWS: Dict[str, _Row] = {
     'pulse_search': (None, 'span of IMU samples the pulse-onset tracker searches (7 periods at phase_low_cut: '
                      'the chain of pulse_cycles + 1 onsets and room for the period search)', 's', 10.0, 600.0),
     'pulse_cycles': (None, 'encounter periods the pulse-onset chain fits (pulse_cycles + 1 onsets): a pulse sea '
-                     'is read after the onset of hit pulse_cycles + 1', '', 2.0, 20.0),
+                     'is read after the onset of hit pulse_cycles + 1', '', 2, 20),
     'pulse_threshold': (None, 'candidate onset: a two-sample jump of a_up at least this fraction of the largest',
                         '', 0.1, 1.0),
     'pulse_lag_ratio': (None, 'encounter period: the shortest lag whose onset autocorrelation is within this '

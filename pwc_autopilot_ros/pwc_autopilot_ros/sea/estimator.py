@@ -154,7 +154,7 @@ class SeaEstimatorParams:
     #                                      peak of the upward load the tracker locks to (thesis 5.4.3: the hit
     #                                      window is the first 0.1 of the period, its centroid 0.05 in) [-]
     pulse_search: float = 100.0          # pulse_search: span of the pulse-onset search [s], [10, 600]
-    pulse_cycles: float = 5.0            # pulse_cycles: encounter periods the pulse-onset chain fits [-], [2, 20]
+    pulse_cycles: int = 5            # pulse_cycles: encounter periods the pulse-onset chain fits [-], [2, 20]
     pulse_threshold: float = 0.6         # pulse_threshold: candidate onset jump, fraction of the largest [-]
     pulse_lag_ratio: float = 0.8         # pulse_lag_ratio: onset autocorrelation at T_e / its largest [-]
     pulse_max_residual: float = 0.02     # pulse_max_residual: rms onset residual of the line fit [period]
@@ -799,7 +799,7 @@ class SeaStateEstimator:
         # one searched within a quarter period of where the one after it says (follows a slow drift)
         k = int(np.argmax(np.where(tk >= tk[-1] - te, hk, -1.0)))
         chain = [k]
-        for _ in range(max(2, int(p.pulse_cycles))):
+        for _ in range(max(2, p.pulse_cycles)):
             near = np.nonzero(np.abs(tk - (tk[k] - te)) <= 0.25 * te)[0]
             if len(near) == 0:
                 est.phase_reason = 'pulse train incomplete'
