@@ -30,11 +30,10 @@ def old_formula(c_surge, c_quadratic, c_yaw, draught=0.3):
 
 def full_steer_in_waves(craft, duration=20.0, dt=0.01):
     """20 s at 30 % throttle and full steer in an irregular quartering sea (Hs 1.2 m, Tp 5 s): (steps, 12)."""
-    sea = IrregularWaves(1, 1.2, 5.0, 0.7, seed=3, craft=craft,
+    sea = IrregularWaves(1, 1.2, 5.0, 0.7, seed=3,
                          linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear,
                                          craft.heave_damping_linear),
-                         lateral_force_depth=craft.lateral_force_depth, wave_inertia=craft.wave_inertia,
-                         pitch_inertia=craft.wave_pitch_inertia, pitch_damping=craft.pitch_damping_linear)
+                         lateral_force_depth=craft.lateral_force_depth)
     plant = PlantModel(1, craft=craft, disturbances=[sea])
     plant.reset(nu=[4.0, 0, 0, 0, 0, 0], throttle=0.3)
     rows = []
