@@ -334,6 +334,67 @@ def take_waiting(sub):
         yield got
 
 
+_not_waited_on = None
+
+
+def leave_out_of_wait_set(sub) -> list:
+    """Take subscription sub and its QoS event handlers out of rclpy's executor wait set: sub is
+    then read only by take_waiting() (a lockstep node reads its inputs once per tick,
+    docs/lockstep.md) and the handlers are run by run_ready_events(). Returns the handlers.
+
+    Done with a callback group that never lets the executor run its entities (the executor
+    waits only on entities whose group can_execute them). The event handlers go too: with
+    rmw_fastrtps an event of a reader in the wait set wakes it while the reader has data not
+    taken, so a subscription left out with its events in makes the executor spin until it
+    is read."""
+    global _not_waited_on
+    if _not_waited_on is None:
+        from rclpy.callback_groups import CallbackGroup
+
+        class NotWaitedOn(CallbackGroup):
+            def can_execute(self, entity) -> bool:
+                return False
+
+            def beginning_execution(self, entity) -> bool:
+                return False
+
+            def ending_execution(self, entity) -> None:
+                pass
+        _not_waited_on = NotWaitedOn()
+    sub.callback_group = _not_waited_on
+    handlers = list(getattr(sub, 'event_handlers', None) or [])
+    for h in handlers:
+        h.callback_group = _not_waited_on
+    return handlers
+
+
+def run_ready_events(node, handlers) -> None:
+    """Run the callbacks of the QoS event handlers (of subscriptions left out of the wait set)
+    that have an event now: a wait of zero on them alone, as the executor would do."""
+    if not handlers:
+        return
+    from contextlib import ExitStack
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+    ctx = node.context
+    try:
+        with ExitStack() as stack:
+            for h in handlers:
+                stack.enter_context(h)
+            stack.enter_context(ctx.handle)
+            ws = _rclpy.WaitSet(0, 0, 0, 0, 0, len(handlers), ctx.handle)
+            ws.clear_entities()
+            for h in handlers:
+                h.add_to_wait_set(ws)
+            ws.wait(0)
+            ready = [h for h in handlers if h.is_ready(ws)]
+    except Exception:   # shutting down (a handle destroyed)
+        return
+    for h in ready:
+        data = h.take_data()
+        if data:
+            h.callback(data)
+
+
 class LockstepParticipant:
     """Makes a use_sim_time node a deterministic lockstep participant (docs/lockstep.md).
 
@@ -364,6 +425,17 @@ class LockstepParticipant:
     the acknowledgement of ns waits until it returns True, and the node calls
     poke() once it would.
 
+    take_at_tick: the wrapped subscriptions leave the executor's wait set and are
+    read only in the /clock callback (the drain of step 1, which already takes
+    every message waiting there). The messages handed to the callbacks and their
+    order are the same, but the node is no longer woken once per incoming
+    message (2-3 odometries, the jet state, the references... per tick), each
+    wake-up costing a full rebuild of rclpy's wait set. Every topic's reader
+    must then hold a tick's messages (depth >= the messages of one
+    lockstep_max_period: the data QoS's 10 holds 0.1 s of 50 Hz odometry; the
+    IMU reader's 200). run_node turns it on; the scenario runner's recorder,
+    which keeps every message, leaves it off.
+
     A node gives these to run_node through a method lockstep_hooks() returning
     them as a dict (keyword arguments of this class); run_node stores the
     participant as node._lockstep.
@@ -372,7 +444,7 @@ class LockstepParticipant:
     def __init__(self, node, next_wakeup: Optional[Callable[[int], Optional[int]]] = None,
                  hold: Optional[Callable[[int], bool]] = None,
                  on_tick: Optional[Callable[[int], None]] = None,
-                 ready: Optional[Callable[[int], bool]] = None):
+                 ready: Optional[Callable[[int], bool]] = None, take_at_tick: bool = False):
         from sensor_msgs.msg import TimeReference
         from .topics import CLOCK
         self.node = node
@@ -391,6 +463,7 @@ class LockstepParticipant:
         self.acks = 0
         self.deferred = 0
         self._wrapped = []
+        self._events = []           # QoS event handlers of the subscriptions left out of the wait set
         ts = getattr(node, '_time_source', None)
         clock_sub = getattr(ts, '_clock_sub', None)      # rclpy's TimeSource (use_sim_time)
         if clock_sub is None:
@@ -398,6 +471,8 @@ class LockstepParticipant:
         for sub in list(node.subscriptions):
             if sub is not clock_sub:
                 self._wrap(sub)
+                if take_at_tick:
+                    self._events += leave_out_of_wait_set(sub)
         if clock_sub is None:
             raise RuntimeError('lockstep needs use_sim_time (no /clock subscription on the node)')
         self._clock_cb = clock_sub.callback
@@ -444,6 +519,7 @@ class LockstepParticipant:
         self.clock_ns = ns
         pending = sorted(self.held + self._drain(), key=lambda e: (e[0], e[1]))
         self.held = []
+        run_ready_events(self.node, self._events)
         for e in pending:
             if e[0] < self.clock_rx:
                 e[2](e[3])
@@ -457,6 +533,7 @@ class LockstepParticipant:
         """Hand every held and waiting message to its callback (at the end of a run, the world stopped)."""
         pending = sorted(self.held + self._drain(), key=lambda e: (e[0], e[1]))
         self.held = []
+        run_ready_events(self.node, self._events)
         for e in pending:
             e[2](e[3])
 
@@ -576,7 +653,8 @@ def run_node(factory: Callable[[], object], args=None) -> None:
         node = factory()
         if lockstep_requested(node):
             hooks = getattr(node, 'lockstep_hooks', None)
-            node._lockstep = LockstepParticipant(node, **(hooks() if hooks is not None else {}))
+            node._lockstep = LockstepParticipant(node, take_at_tick=True,
+                                                 **(hooks() if hooks is not None else {}))
         rclpy.spin(node)
     except CrossParameterError as e:
         print(f"{exe}: invalid parameters {', '.join(repr(n) for n in e.names)}: {e}", file=sys.stderr)
