@@ -32,7 +32,8 @@ from pwc_sim_ros.evaluation.graph_processes import PKG_PATHS
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog='bench_lockstep')
     ap.add_argument('file', nargs='?', default='config/scenarios/straight_gnss_noise.yaml')
-    ap.add_argument('--rtf', type=float, default=50.0, help='real-time factor ceiling (the CLI allows up to 50)')
+    ap.add_argument('--rtf', type=float, default=50.0,
+                    help='real-time factor ceiling (the CLI allows up to 50)')
     ap.add_argument('--out', default=None, help='output folder of the run (default: a temporary one)')
     a = ap.parse_args(argv)
     out = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix='bench_lockstep_'))
@@ -53,7 +54,8 @@ def main(argv=None) -> int:
     print(json.dumps({'scenario': a.file, 'exit_code': rc, 'rounds': rounds,
                       'wall_s': round(wall, 1), 'wall_ms_per_round': per(wall),
                       'cpu_s': round(cpu, 1), 'cpu_ms_per_round': per(cpu),
-                      'load_average_1min': round(os.getloadavg()[0], 2), 'metrics': str(out / 'metrics.json')}))
+                      'load_average_1min': round(os.getloadavg()[0], 2),
+                      'metrics': str(out / 'metrics.json')}))
     return 0 if rc == 0 else 1
 
 

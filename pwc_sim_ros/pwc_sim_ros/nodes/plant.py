@@ -28,8 +28,8 @@ from pwc_msgs_py import topics
 from pwc_msgs_py.frames import steer_topic_to_model
 from pwc_msgs_py.geodesy import LocalTangentPlane
 from pwc_msgs_py.messages import navsatfix, odometry
-from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, leave_out_of_wait_set, node_main,
-                                     run_ready_events, subscribe_estop, take_waiting)
+from pwc_msgs_py.node_support import (DiagnosticsPublisher, declare_parameters, leave_out_of_wait_set,
+                                     node_main, run_ready_events, subscribe_estop, take_waiting)
 from pwc_msgs_py.params import ParamSpec, datum_specs
 from pwc_msgs_py.qos import data_subscription_qos, publisher_qos
 
