@@ -650,12 +650,18 @@ def run_node(factory: Callable[[], object], args=None) -> None:
     _shutdown_hooks = []
     rclpy.init(args=args)
     try:
+        # the executor before the node: a SIGINT that lands once the node is on the graph (a launch
+        # or a test stopping it as soon as it appears) then never interrupts rclpy's Executor.__init__,
+        # whose half-built object prints an AttributeError traceback from its __del__ at exit
+        from rclpy.executors import SingleThreadedExecutor
+        executor = SingleThreadedExecutor()
         node = factory()
         if lockstep_requested(node):
             hooks = getattr(node, 'lockstep_hooks', None)
             node._lockstep = LockstepParticipant(node, take_at_tick=True,
                                                  **(hooks() if hooks is not None else {}))
-        rclpy.spin(node)
+        executor.add_node(node)
+        executor.spin()
     except CrossParameterError as e:
         print(f"{exe}: invalid parameters {', '.join(repr(n) for n in e.names)}: {e}", file=sys.stderr)
         code = 2

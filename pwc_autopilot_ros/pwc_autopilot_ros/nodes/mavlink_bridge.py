@@ -113,6 +113,9 @@ class MavlinkBridgeNode(Node):
     def _start_services(self) -> None:
         """The companion node of the services and its executor thread (module docstring)."""
         ns = self.get_namespace()
+        # the executor before the services: once they are on the graph a SIGINT may land at any time
+        # and must not interrupt rclpy's Executor.__init__ (see node_support.run_node)
+        self._srv_exec = SingleThreadedExecutor(context=self.context)
         self.srv_node = rclpy.create_node(f'{self.get_name()}_services', namespace=ns, context=self.context,
                                           use_global_arguments=False, start_parameter_services=False)
         n = self.srv_node
@@ -121,7 +124,6 @@ class MavlinkBridgeNode(Node):
         n.create_service(Trigger, SRV_SET_HOLD, self._on_set_hold)
         n.create_service(Trigger, topics.SRV_RELEASE, self._on_release)
         n.create_service(Trigger, topics.SRV_BRIDGE_ENGAGE, self._on_engage)
-        self._srv_exec = SingleThreadedExecutor(context=self.context)
         self._srv_exec.add_node(n)
         self._srv_stop = threading.Event()
         self._srv_thread = threading.Thread(target=self._spin_services, name='mavlink_bridge_services',
