@@ -42,6 +42,13 @@
       craft_roll_inertia: 85.7  # [kg m^2]
       craft_pitch_inertia: 190.28  # [kg m^2]
       pulse_lever: 0.5  # [m]
+      attitude_correction: true
+      craft_surge_added_mass: 18.458  # [kg]
+      craft_sway_added_mass: 223.504  # [kg]
+      craft_sway_damping: 3000.0  # [N s/m]
+      craft_lateral_force_depth: 0.224  # [m]
+      craft_roll_damping: 40.0  # [N m s/rad]
+      craft_pitch_damping: 300.0  # [N m s/rad]
       phase_max_age: 2.0  # [s]
       max_gap: 0.5  # [s]
       hold_time: 10.0  # [s]

@@ -13,18 +13,23 @@ import pytest
 from pwc_msgs_py.frames import quaternion_from_euler, wrap_angle
 
 from pwc_autopilot_ros.sea.estimator import (SeaEstimatorParams, SeaStateEstimator, doppler_roots,
-                                             map_to_true_frequency)
+                                             map_to_true_frequency, munk_coefficient, pitch_response,
+                                             roll_response)
 
 G = 9.81
 RATE = 50.0
-# an ideal, stiff craft: no heave resonance correction to speak of
-PARAMS = SeaEstimatorParams(heave_natural_frequency=100.0, heave_damping_ratio=0.0)
+# an ideal, stiff craft: no heave resonance correction to speak of, and an up axis that is the
+# surface normal (no roll / pitch response to undo: estimator module docstring, 4a)
+PARAMS = SeaEstimatorParams(heave_natural_frequency=100.0, heave_damping_ratio=0.0, attitude_correction=False)
 
 
-def surface_record(components, speed, heading, duration=120.0, noise=0.0, seed=0):
+def surface_record(components, speed, heading, duration=120.0, noise=0.0, seed=0, response=None):
     """(t, quaternion, gyro, specific force) samples of a surface-following craft.
 
-    components: [(amplitude m, omega rad/s, direction ENU rad, phase rad)]."""
+    components: [(amplitude m, omega rad/s, direction ENU rad, phase rad)]. ``response``: a
+    SeaEstimatorParams whose craft rolls and pitches as the estimator's model says (roll_response
+    on the transverse slope, pitch_response on the longitudinal slope plus the Munk term
+    munk_coefficient * d zeta / dt), instead of lying in the surface."""
     rng = np.random.default_rng(seed)
     t = np.arange(0.0, duration, 1.0 / RATE)
     x = speed * math.cos(heading) * t
@@ -39,8 +44,21 @@ def surface_record(components, speed, heading, duration=120.0, noise=0.0, seed=0
         we = w - k * speed * math.cos(beta - heading)
         zeta += a * np.cos(arg)
         acc += -a * we * we * np.cos(arg)
-        sx += a * k * math.cos(beta) * np.sin(arg)
-        sy += a * k * math.sin(beta) * np.sin(arg)
+        if response is None:
+            sx += a * k * math.cos(beta) * np.sin(arg)
+            sy += a * k * math.sin(beta) * np.sin(arg)
+            continue
+        # complex amplitudes along the track, x = Re(X exp(i (we t + phase))) with arg = we t + phase
+        # for we > 0 (this helper's waves are all met bow-on enough for that)
+        assert we > 0.0
+        k_f, k_l = k * math.cos(beta - heading), k * math.sin(beta - heading)
+        s_f = -1j * a * k_f
+        f_meas = pitch_response(we, response) * (s_f + munk_coefficient(speed, response) * 1j * w * a)
+        l_meas = roll_response(w, we, response) * (-1j * a * k_l)
+        e_arg = np.exp(1j * arg)
+        m_f, m_l = np.real(f_meas * e_arg), np.real(l_meas * e_arg)
+        sx += m_f * math.cos(heading) - m_l * math.sin(heading)
+        sy += m_f * math.sin(heading) + m_l * math.cos(heading)
     out = []
     for i in range(len(t)):
         n = np.array([-sx[i], -sy[i], 1.0])
@@ -112,6 +130,35 @@ def test_regular_wave_height_period_direction_and_phase(name, gamma_deg):
     r_true = (arg / (2 * math.pi) + PARAMS.hit_lead) % 1.0
     err = (est.phase(t_end) - r_true + 0.5) % 1.0 - 0.5
     assert abs(err) < 0.05
+
+
+@pytest.mark.parametrize('gamma_deg, tp, raw_bias_deg',
+                         [(135.0, 9.0, 8.0), (135.0, 4.0, 8.0), (45.0, 9.0, 0.0)])
+def test_the_craft_s_roll_and_pitch_response_is_undone_before_the_direction(gamma_deg, tp, raw_bias_deg):
+    """A craft that does not lie in the surface: its roll is the transverse slope through
+    roll_response (the hull's lateral force z_h below G turns the sway velocity relative to the
+    water into a roll moment: 0.65 of the slope in a bow sea of Tp 9 s at 5 m/s) and its pitch the
+    longitudinal slope plus the Munk moment's term (1.13 of it there), as the plant's craft
+    (docs/sea_state_estimator.md "Bow seas of Tp 9 s"). Read as a buoy the direction is 10-15 deg
+    toward head seas in a bow sea and Tp long with it (in a quartering sea roll 0.92 and pitch
+    0.87 nearly cancel); with the response undone, the sea's own direction within 3 deg and its
+    period within 2 %."""
+    hs, heading, speed = 1.2, 0.3, 5.0
+    beta = wrap_angle(heading + math.radians(gamma_deg))
+    craft = SeaEstimatorParams()
+    comp = [(hs / (2.0 * math.sqrt(2.0)), 2 * math.pi / tp, beta, 0.4)]
+    rec = surface_record(comp, speed, heading, response=craft)
+    stiff = dict(heave_natural_frequency=100.0, heave_damping_ratio=0.0)
+    raw, t_end = run(rec, speed, heading, SeaEstimatorParams(attitude_correction=False, **stiff))
+    fixed, _ = run(rec, speed, heading, SeaEstimatorParams(**stiff))
+    e_raw, e = raw.current(t_end), fixed.current(t_end)
+    err_raw = math.degrees(wrap_angle(e_raw.wave_direction - beta))
+    assert err_raw > raw_bias_deg                             # the bias the correction removes
+    assert abs(math.degrees(wrap_angle(e.wave_direction - beta))) < 3.0, err_raw
+    print(f'gamma {gamma_deg} Tp {tp}: raw {err_raw:+.1f} deg, Tp {e_raw.wave_period:.2f} s; corrected '
+          f'{math.degrees(wrap_angle(e.wave_direction - beta)):+.1f} deg, Tp {e.wave_period:.2f} s')
+    assert e.wave_period == pytest.approx(tp, rel=0.02)
+    assert e.wave_height == pytest.approx(hs, rel=0.05)
 
 
 def test_overtaken_following_sea_is_resolved_by_the_slope_to_heave_ratio():

@@ -434,6 +434,21 @@ _ESTIMATOR_ROWS: Dict[str, _Row] = {
                             "M_qdot)", 'kg m^2', 1.0, 5000.0),
     'pulse_lever': (None, "lever l from the CG to where the pulse's vertical force acts (thesis sec. 3.3, 5.4.3)",
                     'm', 0.01, 3.0),
+    'attitude_correction': (None, "undo the craft's roll and pitch response before the direction (the "
+                            "hull's lateral force below G, the Munk moment at speed; "
+                            'docs/sea_state_estimator.md)', '', None, None),
+    'craft_surge_added_mass': (None, 'surge added mass A_11 = -X_udot of the attitude response (strip '
+                               'theory, docs/plant.md)', 'kg', 0.0, 2000.0),
+    'craft_sway_added_mass': (None, 'sway added mass A_22 = -Y_vdot of the attitude response (strip theory, '
+                              'docs/plant.md)', 'kg', 0.0, 5000.0),
+    'craft_sway_damping': (None, 'linear sway damping D_v of the attitude response (docs/plant.md)', 'N s/m',
+                           0.0, 50000.0),
+    'craft_lateral_force_depth': (None, "depth z_h below G of the hull's lateral force (KG - T/2; "
+                                  'docs/plant.md "Heel in turns")', 'm', 0.0, 2.0),
+    'craft_roll_damping': (None, 'linear roll damping B_44 of the attitude response (docs/plant.md)',
+                           'N m s/rad', 0.0, 5000.0),
+    'craft_pitch_damping': (None, 'linear pitch damping B_55 of the attitude response (docs/plant.md)',
+                            'N m s/rad', 0.0, 20000.0),
     'phase_max_age': (None, 'phase extrapolated at most this long past the last IMU sample', 's', 0.1, 30.0),
     'max_gap': (None, 'a larger gap between IMU samples restarts the analysis window', 's', 0.05, 10.0),
     'hold_time': (None, 'estimate held this long after the IMU stops, then stale (nothing published)', 's',

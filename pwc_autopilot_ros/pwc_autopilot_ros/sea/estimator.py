@@ -28,6 +28,24 @@ Method (every update, over the last ``window`` s of valid samples):
    quadrature spectrum resolves the 180 deg ambiguity of the slopes. When the craft overtakes
    the waves (negative encounter frequency) time runs backwards for the craft and the apparent
    direction is reversed.
+4a. The craft's attitude is not the slope (``attitude_correction``). A buoy drifts with the water
+   and meets each wave at its own frequency; a craft under way meets it at omega_e != omega, and
+   its roll and pitch then answer more than the slope (a ship-as-a-wave-buoy method's "own
+   response", here in closed form from the hull constants, ``craft_*``):
+   - roll (``roll_response``): the Froude-Krylov sway force accelerates the craft as the water at
+     the fixed point (i omega V) while it meets the wave at omega_e, and it carries its sway added
+     mass A_22, so it does not drift with the orbital velocity V; the damping D_v of the relative
+     sway velocity acts at the hull's centre of lateral resistance z_h below G and rolls the
+     craft. Transverse slope read = G_r(omega, omega_e) x the wave's: 0.65 in a bow sea of Tp 9 s
+     at 5 m/s, 0.60 head, 0.79 beam, 0.92 quartering;
+   - pitch (``pitch_response``, ``munk_coefficient``): the Munk moment -(A_11 - A_33) u w of a hull
+     at surge speed u whose body heave velocity w is -d zeta / dt at the fixed point (a craft
+     riding the surface), so theta = H_p (dzeta/dx + mu d zeta / dt), mu = (A_11 - A_33) u / C_55:
+     longitudinal slope read 1.13 x in a bow sea of Tp 9 s, 0.87 x in a quartering one.
+   Both are undone bin by bin over the peak, in the frame of the craft's mean heading, on the
+   Doppler branch the direction picks (three passes of the fixed point). Measured on the plant
+   (docs/sea_state_estimator.md "Bow seas of Tp 9 s"): the craft's slopes are 0.70 / 1.12 of the
+   surface's at the CG in that bow sea, and the direction read 13 deg toward the head sea for it.
 5. Doppler undone, following-sea ambiguity resolved: with U the ground velocity along a
    candidate direction, omega_e = omega - omega^2 U / g (Fossen eq. 8.80 form,
    signed). Candidates: beta_a with +omega_e (0, 1 or 2 roots: two in following seas below
@@ -173,6 +191,15 @@ class SeaEstimatorParams:
     craft_pitch_inertia: float = 190.28  # craft_pitch_inertia: I_55' = I_yy + A_55 = 187.20 + 3.09 [kg m^2]
     #                                      (eq. 20-23; eq. 48's M_qdot, docs/plant.md)
     pulse_lever: float = 0.5             # pulse_lever: l, from the CG to where V acts [m] (thesis sec. 3.3, 5.4.3)
+    attitude_correction: bool = True     # attitude_correction: undo the craft's roll / pitch response (4a)
+    # the craft constants of the attitude response (module docstring, 4a: roll and pitch are not the slope)
+    craft_surge_added_mass: float = 18.458   # craft_surge_added_mass: A_11 = -X_udot [kg] (docs/plant.md)
+    craft_sway_added_mass: float = 223.504   # craft_sway_added_mass: A_22 = -Y_vdot [kg] (docs/plant.md)
+    craft_sway_damping: float = 3000.0   # craft_sway_damping: linear sway damping D_v [N s/m] (docs/plant.md)
+    craft_lateral_force_depth: float = 0.224  # craft_lateral_force_depth: z_h, hull lateral force below G [m]
+    #                                      (KG - T/2 = 0.34 - 0.116, docs/plant.md "Heel in turns")
+    craft_roll_damping: float = 40.0     # craft_roll_damping: linear roll damping B_44 [N m s/rad]
+    craft_pitch_damping: float = 300.0   # craft_pitch_damping: linear pitch damping B_55 [N m s/rad]
     phase_max_age: float = 2.0           # phase_max_age: phase extrapolated at most this past the last sample [s]
     max_gap: float = 0.5                 # max_gap: a larger gap between samples restarts the window [s]
     hold_time: float = 10.0              # hold_time: estimate held this long after the input stops, then stale [s]
@@ -255,6 +282,50 @@ def map_to_true_frequency(omega_e, u_along: float, sign: int, root: int, g: floa
     with np.errstate(invalid='ignore'):
         w = (1.0 - root * np.sqrt(disc)) / (2.0 * a)
     return np.where((disc >= 0.0) & (w > 0.0), w, np.nan)
+
+
+def roll_response(omega, omega_e, p: SeaEstimatorParams):
+    """G_r = (measured transverse slope) / (wave's transverse slope), complex, of a craft whose hull
+    lateral force acts ``craft_lateral_force_depth`` z_h below G (module docstring, 4a), for a
+    wave of intrinsic frequency omega [rad/s] met at the signed encounter frequency omega_e
+    [rad/s] (representation exp(i omega_e t) along the track).
+
+    Sway: (m + A_22) dv/dt = m dv_w/dt + D_v (v_w - v) with the Froude-Krylov force m dv_w/dt
+    = -m g dzeta/dy taken at the fixed point (the fluid's acceleration: i omega V), V = i (g /
+    omega) dzeta/dy the orbital sway velocity, so v - V = i V (omega m - omega_e (m + A_22)) /
+    (D_v + i omega_e (m + A_22)): a craft meeting the wave at omega_e != omega (or heavier than
+    the water it displaces, by A_22) does not drift with the water. The relative sway velocity's
+    damping force acts at z_h: K = z_h D_v (v - V). Roll:
+    (C_44 - I_44' omega_e^2 + i omega_e B_44) phi = -C_44 dzeta/dy + K, C_44 = m g GM_T, so
+    G_r = [C_44 + z_h D_v (g / omega) (omega m - omega_e (m + A_22)) / (D_v + i omega_e (m + A_22))]
+          / (C_44 - I_44' omega_e^2 + i omega_e B_44).
+    Bow sea Tp 9 s at 5 m/s (omega 0.70, omega_e 0.87 rad/s): 0.65 (measured on the plant 0.70);
+    beam (omega_e = omega): 0.79 (0.86); quartering (omega_e 0.52): 0.92 (1.0)."""
+    w = np.asarray(omega, dtype=float)
+    we = np.asarray(omega_e, dtype=float)
+    m = p.craft_mass
+    m2 = m + p.craft_sway_added_mass
+    c44 = m * p.g * p.craft_gm_t
+    dv = p.craft_sway_damping
+    with np.errstate(divide='ignore', invalid='ignore'):
+        k = p.craft_lateral_force_depth * dv * (p.g / w) * (w * m - we * m2) / (dv + 1j * we * m2)
+    return (c44 + k) / (c44 - p.craft_roll_inertia * we * we + 1j * we * p.craft_roll_damping)
+
+
+def pitch_response(omega_e, p: SeaEstimatorParams):
+    """H_p = theta / (the pitch's forcing in slope units), complex: the pitch resonance
+    C_55 / (C_55 - I_55' omega_e^2 + i omega_e B_55), C_55 = m g GM_L (module docstring, 4a)."""
+    we = np.asarray(omega_e, dtype=float)
+    c55 = p.craft_mass * p.g * p.craft_gm_l
+    return c55 / (c55 - p.craft_pitch_inertia * we * we + 1j * we * p.craft_pitch_damping)
+
+
+def munk_coefficient(u: float, p: SeaEstimatorParams) -> float:
+    """mu = (A_11 - A_33) u / C_55 [s]: the pitch the Munk moment -(A_11 - A_33) u w adds per unit
+    of d zeta / dt at the fixed point (w = -d zeta / dt for a craft riding the surface at surge
+    speed u; module docstring, 4a)."""
+    return ((p.craft_surge_added_mass - p.craft_heave_added_mass) * u
+            / (p.craft_mass * p.g * p.craft_gm_l))
 
 
 def heave_step_acceleration(tau, natural_frequency: float, damping_ratio: float):
@@ -510,6 +581,7 @@ class SeaStateEstimator:
         _, c_zn_all = signal.csd(z, s_n, **kw)
         _, s_ee = signal.welch(s_e, **kw)
         _, s_nn = signal.welch(s_n, **kw)
+        _, s_en_all = signal.csd(s_e, s_n, **kw)
         band = (f >= p.low_cut) & (f <= p.high_cut)
         if np.count_nonzero(band) < 3:
             est.status = 'window too short for the band'
@@ -545,40 +617,83 @@ class SeaStateEstimator:
         pk = (we >= we_p * (1.0 - p.peak_band)) & (we <= we_p * (1.0 + p.peak_band))
         if np.count_nonzero(pk) < 1:
             pk = np.abs(we - we_p) == np.min(np.abs(we - we_p))
-        # pitch-roll buoy: quadrature spectra of the wave's heave with the slopes
-        c_ze = c_ze_all[band]
-        c_zn = c_zn_all[band]
-        q_e = -float(np.sum(np.imag(c_ze[pk])))
-        q_n = -float(np.sum(np.imag(c_zn[pk])))
-        szz = float(np.sum(s_z[pk]))
-        sss = float(np.sum(s_ee[band][pk] + s_nn[band][pk]))
+        # pitch-roll buoy: quadrature spectra of the wave's heave with the slopes, in the frame of
+        # the craft's mean heading (forward f, left l), where its attitude response is undone (4a)
+        od = np.asarray(self._odom, dtype=float)
+        ve, vn = float(np.mean(od[:, 1])), float(np.mean(od[:, 2]))
+        psi = math.atan2(float(np.mean(np.sin(od[:, 3]))), float(np.mean(np.cos(od[:, 3]))))
+        cp, sp = math.cos(psi), math.sin(psi)
+        u_fwd = ve * cp + vn * sp
+        c_ze, c_zn = c_ze_all[band][pk], c_zn_all[band][pk]
+        c_zf0, c_zl0 = cp * c_ze + sp * c_zn, -sp * c_ze + cp * c_zn
+        see, snn, sen = s_ee[band][pk], s_nn[band][pk], np.real(s_en_all[band][pk])
+        s_ff0 = cp * cp * see + sp * sp * snn + 2.0 * cp * sp * sen
+        s_ll0 = sp * sp * see + cp * cp * snn - 2.0 * cp * sp * sen
+        s_zp = s_z[pk]
+        szz = float(np.sum(s_zp))
+        we_pk = we[pk]
+
+        def quadratures(best):
+            """(q_e, q_n, sum of the slope spectra) over the peak, with the craft's roll and pitch
+            response undone on best's Doppler branch (None: as measured)."""
+            c_zf, c_zl, s_ff, s_ll = c_zf0, c_zl0, s_ff0, s_ll0
+            if best is not None and p.attitude_correction:
+                u_b = ve * math.cos(best.direction) + vn * math.sin(best.direction)
+                w_pk = map_to_true_frequency(we_pk, u_b, best.sign, best.root, p.g)
+                ok = np.isfinite(w_pk)
+                w_pk = np.where(ok, w_pk, 1.0)
+                g_r = roll_response(w_pk, best.sign * we_pk, p)
+                g_r = np.where(ok, g_r if best.sign > 0 else np.conj(g_r), 1.0)
+                a = np.where(ok, 1.0 / pitch_response(we_pk, p), 1.0)
+                b = np.where(ok, -1j * best.sign * munk_coefficient(u_fwd, p) * w_pk, 0.0)
+                c_zf = a * c_zf0 + b * s_zp
+                s_ff = (np.abs(a) ** 2 * s_ff0 + np.abs(b) ** 2 * s_zp
+                        + 2.0 * np.real(np.conj(a) * b * np.conj(c_zf0)))
+                c_zl = c_zl0 / g_r
+                s_ll = s_ll0 / np.abs(g_r) ** 2
+            q_f = -float(np.sum(np.imag(c_zf)))
+            q_l = -float(np.sum(np.imag(c_zl)))
+            return cp * q_f - sp * q_l, sp * q_f + cp * q_l, float(np.sum(s_ff + s_ll))
+
+        def candidates(q_e, q_n, k_meas):
+            beta_a = math.atan2(q_n, q_e)
+            out = []
+            for sign, beta in ((1, beta_a), (-1, beta_a + math.pi)):
+                u_al = ve * math.cos(beta) + vn * math.sin(beta)
+                for w, root in doppler_roots(sign * we_p, u_al, p.g):
+                    k = w * w / p.g
+                    out.append(Candidate(math.atan2(math.sin(beta), math.cos(beta)), w, sign, root,
+                                         abs(math.log(k / k_meas))))
+            out.sort(key=lambda c: c.mismatch)
+            return out
+
+        best, cands, k_meas = None, [], math.nan
+        q_e, q_n, sss = quadratures(None)
+        for _ in range(3 if p.attitude_correction else 1):
+            # the response depends on the branch the direction picks: a fixed point, 3 passes
+            # (a pass without a slope signal or a Doppler solution keeps the one before)
+            q = (q_e, q_n, sss) if best is None else quadratures(best)
+            if not (szz > 0 and q[2] > 0):
+                break
+            km = math.sqrt(q[2] / szz)
+            cs = candidates(q[0], q[1], km)
+            if not cs:
+                break
+            (q_e, q_n, sss), cands, k_meas, best = q, cs, km, cs[0]
         if szz > 0 and sss > 0:
             a1, b1 = q_e / math.sqrt(szz * sss), q_n / math.sqrt(szz * sss)
             r1 = min(math.hypot(a1, b1), 1.0)
             est.spreading = math.sqrt(2.0 * (1.0 - r1))
-            k_meas = math.sqrt(sss / szz)
         else:
             # no direction from the slopes; a pulse train still has its phase and its sea (8)
             self._track_phase(t, a_up, fs, self._fundamental(fb, s_z), est)
             est.status = 'no slope signal'
             self._apply_pulse_sea(est)
             return est
-        beta_a = math.atan2(q_n, q_e)
-        # Doppler: ground velocity over the window
-        od = np.asarray(self._odom, dtype=float)
-        ve, vn = float(np.mean(od[:, 1])), float(np.mean(od[:, 2]))
-        cands = []
-        for sign, beta in ((1, beta_a), (-1, beta_a + math.pi)):
-            u_al = ve * math.cos(beta) + vn * math.sin(beta)
-            for w, root in doppler_roots(sign * we_p, u_al, p.g):
-                k = w * w / p.g
-                cands.append(Candidate(math.atan2(math.sin(beta), math.cos(beta)), w, sign, root,
-                                       abs(math.log(k / k_meas))))
         est.candidates = len(cands)
         if not cands:
             est.status = 'no Doppler solution'
             return est
-        cands.sort(key=lambda c: c.mismatch)
         best = cands[0]
         est.ambiguous = len(cands) > 1 and cands[1].mismatch - best.mismatch < math.log(p.ambiguity_ratio)
         est.check_factor = k_meas / (best.omega ** 2 / p.g)

@@ -13,7 +13,8 @@ feed the pure SeaStateEstimator as the node feeds it, with the odometry of the s
 estimate at ``duration`` is compared with the nominal sea and with ``Hs at CG``, 4 sigma of the
 surface at the point over the estimator's window (as sea_estimator_batch defines it).
 
-What the buoy removes is everything of the craft: its heave and roll response, the AHRS error,
+What the buoy removes is everything of the craft: its heave, roll and pitch response (so the
+estimator reads it with ``attitude_correction`` off, BUOY_PARAMS), the AHRS error,
 the horizontal accelerations, the controllers. Whatever error is left is the method's (the
 100 s window, the Welch spectra, Young's peak, the Doppler map) and the sea's sample's. Per
 case the mean and standard deviation over the seeds of: Hs against the nominal, Hs at CG
@@ -37,9 +38,13 @@ from pwc_sim_ros.evaluation.sea_estimator_batch import HEADINGS
 from pwc_sim_ros.physics.imu import ImuParameters
 from pwc_sim_ros.physics.waves import IrregularWaves
 
+# the buoy lies in the surface: it has no roll / pitch response of a craft under way to undo
+# (estimator module docstring, 4a), so the estimator reads it with attitude_correction off
+BUOY_PARAMS = SeaEstimatorParams(attitude_correction=False)
+
 
 def buoy_run(height: float, period: float, gamma_deg: float, seed: int, speed: float = 5.0,
-             duration: float = 120.0, params: SeaEstimatorParams = SeaEstimatorParams()) -> dict:
+             duration: float = 120.0, params: SeaEstimatorParams = BUOY_PARAMS) -> dict:
     """One perfect-buoy run (module docstring) heading East at ``speed`` [m/s] in the sea of
     nominal Hs ``height`` [m], Tp ``period`` [s] travelling ``gamma_deg`` [deg] left of the heading
     (sea_estimator_batch.HEADINGS); returns the final estimate and the truth."""
@@ -82,7 +87,7 @@ def _stats(x) -> Optional[tuple]:
 
 
 def survey(height: float, period: float, gamma_deg: float, seeds, speed: float = 5.0,
-           duration: float = 120.0, params: SeaEstimatorParams = SeaEstimatorParams()) -> dict:
+           duration: float = 120.0, params: SeaEstimatorParams = BUOY_PARAMS) -> dict:
     """buoy_run over ``seeds``: mean and standard deviation of the errors (module docstring)."""
     rows = [buoy_run(height, period, gamma_deg, s, speed, duration, params) for s in seeds]
     ok = [r for r in rows if None not in (r['wave_height'], r['wave_period'], r['wave_direction'])]
