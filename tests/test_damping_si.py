@@ -1,8 +1,8 @@
 """The plant's damping in SI (craft_parameters.py, docs/plant.md "Damping"), no ROS.
 
 Table 3 gives dimensionless c's and the thesis evaluates -c rho/2 with rho = 1.0025 read in kg/L. The
-plant now carries the products themselves as SI coefficients; the trajectories must be the ones the old
-formula gave, to the bit, since Tables 4-5 were met with them.
+plant now carries the products themselves as SI coefficients, equal to the old formula's to the bit, since
+Tables 4-5 were met with them (tests/test_plant_identification.py checks the tables themselves).
 """
 import math
 
@@ -43,20 +43,22 @@ def full_steer_in_waves(craft, duration=20.0, dt=0.01):
     return np.array(rows)
 
 
-def test_shipped_plant_runs_bit_identical_to_table3s_formula_in_a_turn_in_waves():
+def test_shipped_coefficients_are_table3s_formula_and_each_one_reaches_the_motion():
+    """The shipped SI coefficients are the old -c rho/2 products to the bit (so the plant moves as it
+    did when Tables 4-5 were met: a trajectory comparison on top would compare equal inputs), and
+    each of them is used: a change of one part in 10^9 shows in a 5 s turn in waves."""
     shipped = CraftParameters()
-    old = CraftParameters().with_(**old_formula(-270.7, -400.0, 0.0))
-    new_run, old_run = full_steer_in_waves(shipped), full_steer_in_waves(old)
+    for name, value in old_formula(-270.7, -400.0, 0.0).items():
+        assert getattr(shipped, name) == value, name
+    run = full_steer_in_waves(shipped, duration=5.0)
     # the run exercises every damped axis: a turn with sway, heave, roll and pitch motion
-    u, v, w, p, q, r = new_run[:, 6:].T
+    u, v, w, p, q, r = run[:, 6:].T
     assert np.max(np.abs(v)) > 0.2 and np.max(np.abs(w)) > 0.1 and np.max(np.abs(r)) > 0.5
     assert np.max(np.abs(p)) > 0.05 and np.max(np.abs(q)) > 0.05
-    assert np.array_equal(new_run, old_run)
-    # and it would see a change of one part in 10^9 in any coefficient within 5 s
     for name in old_formula(-270.7, -400.0, 0.0):
         value = getattr(shipped, name) or 1e-6    # yaw: 0 (the cross-flow is the quadratic yaw damping)
         nudged = full_steer_in_waves(shipped.with_(**{name: value * (1.0 + 1e-9)}), duration=5.0)
-        assert not np.array_equal(nudged, new_run[:len(nudged)]), name
+        assert not np.array_equal(nudged, run), name
 
 
 def test_thesis_table3_set_is_table3s_formula():

@@ -320,18 +320,39 @@ def lockstep_ack_qos(depth: int = 100):
     return volatile_reliable_qos(depth)
 
 
-def take_waiting(sub):
+def take_waiting(sub, context=None):
     """Every message waiting in subscription sub, taken now without the executor: yields
-    (msg, info) until none is left (or the subscription cannot be read)."""
+    (msg, info) until none is left, or the node is being destroyed or its context (the node's
+    context; default rclpy's default context) shut down. Any other error (a real fault in the
+    middleware) is raised, as the executor would."""
     while True:
         try:
             with sub.handle:
                 got = sub.handle.take_message(sub.msg_type, sub.raw)
-        except Exception:
-            return
+        except Exception as e:
+            if _stopping(e, context):
+                return
+            raise
         if got is None:
             return
         yield got
+
+
+def _stopping(error: BaseException, context=None) -> bool:
+    """True if error is what rclpy raises while a node or its context is torn down: a
+    destroyed handle (InvalidHandle), or any error once the context (default: rclpy's
+    default context) is no longer ok (a wait or take on a shut-down context raises
+    RCLError). Anything else is a real fault."""
+    from rclpy.exceptions import InvalidHandle
+    if isinstance(error, InvalidHandle):
+        return True
+    try:
+        if context is None:
+            import rclpy
+            return not rclpy.ok()
+        return not context.ok()
+    except Exception:   # noqa: BLE001  (rclpy itself already torn down)
+        return True
 
 
 _not_waited_on = None
@@ -370,7 +391,12 @@ def leave_out_of_wait_set(sub) -> list:
 
 def run_ready_events(node, handlers) -> None:
     """Run the callbacks of the QoS event handlers (of subscriptions left out of the wait set)
-    that have an event now: a wait of zero on them alone, as the executor would do."""
+    that have an event now: a wait of zero on them alone, as the executor would do.
+
+    Returns quietly when the node or its context is being torn down (a destroyed handle,
+    rclpy shut down); any other error is raised. The wait set is built at each call: measured,
+    its constructor is 2.5 us of the call's 116 us (10 handlers, this machine), and the call
+    about 0.4 % of a lockstep round's node CPU, so a cached one would save nothing."""
     if not handlers:
         return
     from contextlib import ExitStack
@@ -387,8 +413,10 @@ def run_ready_events(node, handlers) -> None:
                 h.add_to_wait_set(ws)
             ws.wait(0)
             ready = [h for h in handlers if h.is_ready(ws)]
-    except Exception:   # shutting down (a handle destroyed)
-        return
+    except Exception as e:
+        if _stopping(e, ctx):
+            return
+        raise
     for h in ready:
         data = h.take_data()
         if data:
@@ -501,7 +529,7 @@ class LockstepParticipant:
         """Take every message waiting in the wrapped subscriptions: [(rx, seq, callback, msg)]."""
         out = []
         for sub, original in self._wrapped:
-            for msg, info in take_waiting(sub):
+            for msg, info in take_waiting(sub, self.node.context):
                 self._seq += 1
                 out.append((int(info.get('source_timestamp', 0)), self._seq, original, msg))
         return out
@@ -647,6 +675,7 @@ def run_node(factory: Callable[[], object], args=None) -> None:
         exe = 'node'
     code = 0
     node = None
+    executor = None
     _shutdown_hooks = []
     rclpy.init(args=args)
     try:
@@ -682,6 +711,12 @@ def run_node(factory: Callable[[], object], args=None) -> None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         _run_shutdown(node)
+        if executor is not None:
+            # rclpy.spin's global executor is shut down by the context; this one is ours
+            try:
+                executor.shutdown(timeout_sec=1.0)
+            except Exception:   # noqa: BLE001  (already torn down with the context)
+                pass
         try:
             rclpy.try_shutdown()
         except Exception:

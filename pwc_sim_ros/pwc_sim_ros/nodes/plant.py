@@ -207,7 +207,7 @@ class PlantNode(Node):
         for sub in list(self.subscriptions):
             if sub is self.lockstep.sub:
                 continue
-            for msg, _info in take_waiting(sub):
+            for msg, _info in take_waiting(sub, self.context):
                 sub.callback(msg)
 
     def _set_counts(self):
