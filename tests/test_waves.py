@@ -306,9 +306,11 @@ def test_irregular_heave_force_follows_the_surface():
 
 def test_irregular_moments_tilt_the_craft_with_the_local_surface():
     # the hydrostatic / Froude-Krylov moments alone: the sway damping's share, a moment in phase
-    # with the orbital velocity (lateral_force_depth), is tests/test_waves_on_plant.py's beam swell
+    # with the orbital velocity (lateral_force_depth), is tests/test_waves_on_plant.py's beam swell;
+    # the pitch damping and added mass on the slope's rates, its regular-wave tests
     waves = IrregularWaves(1, 1.0, 8.0, 0.0, spreading_s=None, n_components=60, seed=1, hull_averaging=False,
-                           lateral_force_depth=0.0)    # waves travel North
+                           lateral_force_depth=0.0, added_mass=(0.0, 0.0, 0.0, 0.0),
+                           pitch_damping=0.0)    # waves travel North
     eta_head, nu = craft(heading=math.pi)           # head sea
     eta_port, _ = craft(heading=math.pi / 2)        # heading East: waves come from starboard
     for t in np.arange(0.0, 40.0, 0.37):

@@ -32,7 +32,7 @@ def test_wave_force_on_a_pitched_and_heeled_craft_is_vertical_in_the_world():
     """A craft riding with the surface: wave load and restoring cancel in every body axis."""
     craft = CraftParameters()
     sea = IrregularWaves(1, 1.5, 6.0, 0.0, hull_averaging=False, horizontal_coefficient=0.0,
-                         linear_damping=(0.0, 0.0, 0.0), seed=4)
+                         linear_damping=(0.0, 0.0, 0.0), added_mass=(0.0, 0.0, 0.0, 0.0), seed=4)
     for t, phi, theta in ((1.0, 0.0, 0.25), (2.3, -0.3, 0.1), (7.7, 0.4, -0.35)):
         zeta = sea.elevation(t, [0.0], [0.0])[0]
         eta = np.array([[0.0, 0.0, -zeta, phi, theta, 2.0]])        # CG on the local surface
@@ -121,3 +121,56 @@ def test_free_floating_craft_in_a_long_beam_swell_rolls_with_the_surface_slope()
     assert np.sqrt(np.mean(slope ** 2)) > 0.5                 # the swell tilts the surface by degrees
     assert np.sqrt(np.mean(roll ** 2)) < 1.5 * np.sqrt(np.mean(slope ** 2))
     assert np.max(np.abs(roll)) < 1.5 * np.max(np.abs(slope))
+
+
+def regular_wave(period, direction, amplitude=0.25, seed=2):
+    """An IrregularWaves sea reduced to its peak component: a long-crested regular wave of the given
+    period [s], travel direction [rad, NED] and amplitude [m] (crest at the origin at t = 0)."""
+    sea = IrregularWaves(1, 2.0 * amplitude, period, direction, spreading_s=None, seed=seed)
+    amp = np.zeros_like(sea.amplitude)
+    amp[sea.peak_index] = amplitude
+    sea.amplitude = amp
+    return sea
+
+
+@pytest.mark.parametrize('period, direction_deg, speed, tolerance',
+                         [(8.0, 90.0, 0.0, 0.05), (12.0, 90.0, 0.0, 0.05), (9.0, 135.0, 5.0, 0.10)])
+def test_roll_in_a_long_regular_wave_follows_the_slope_as_a_one_dof_oscillator(period, direction_deg, speed,
+                                                                              tolerance):
+    """Long-wave limit of the roll: a 3.35 m craft in a wave of 100-225 m rolls with the slope under
+    it, times the dynamic amplification 1 / (1 - (omega_e / omega_n)^2) of its own roll
+    (omega_n = sqrt(m g GM_T / (I_xx + K_pdot)) = 5.0 rad/s, omega_e the encounter frequency): within
+    5 % beam-on at rest (T 8 and 12 s; measured +2 %), within 10 % from 45 deg off the port bow at the
+    5 m/s throttle (T 9 s; measured -6.5 %: at speed the Froude-Krylov force, the water's acceleration at
+    a fixed point, omega^2, and the water's acceleration along the path, omega omega_e, differ, so the
+    craft cannot move exactly with the water and some relative sway, with its moment at z_h, remains).
+    The craft carried with the water must meet no sway force from it: before the added mass acted on
+    the water's acceleration too (waves.long_wave_loads), the sway damping supplied Y_vdot a_w through
+    a lag behind the water, at z_h below G, and its roll moment held the roll to 0.80 / 0.82 of the
+    slope at rest and 0.68 in the bow sea."""
+    craft = CraftParameters()
+    sea = regular_wave(period, math.radians(direction_deg))
+    plant = PlantModel(1, craft=craft, disturbances=[sea])
+    throttle = throttle_for_speed(speed, craft) if speed > 0.0 else 0.0
+    plant.reset(nu=[speed, 0, 0, 0, 0, 0], throttle=throttle)
+    k = sea.wave_number[sea.peak_index]
+    roll, slope, u = [], [], []
+    for i in range(int(120.0 / DT)):
+        plant.step(throttle, 0.0, DT)
+        if (i + 1) * DT < 60.0:
+            continue
+        arg = sea._arg((i + 1) * DT, plant.eta[:, 0], plant.eta[:, 1])[0, sea.peak_index]
+        rel = sea.component_direction[sea.peak_index] - plant.eta[0, 5]
+        slope.append(-0.25 * k * math.sin(rel) * math.sin(arg))    # surface rising to starboard: roll to port
+        roll.append(plant.eta[0, 3])
+        u.append(plant.nu[0, 0])
+    roll, slope = np.array(roll), np.array(slope)
+    omega = 2.0 * math.pi / period
+    omega_e = abs(omega - k * np.mean(u) * math.cos(math.radians(direction_deg)))
+    omega_n = math.sqrt(craft.mass * craft.gravity * craft.gm_transverse / (craft.inertia[0] + craft.added_mass[3]))
+    expected = 1.0 / (1.0 - (omega_e / omega_n) ** 2)
+    ratio = float(np.std(roll) / np.std(slope))
+    print({'ratio': ratio, 'expected': expected, 'omega_e': omega_e, 'omega_n': omega_n,
+           'correlation': float(np.corrcoef(roll, slope)[0, 1])})
+    assert np.corrcoef(roll, slope)[0, 1] > 0.95                 # in phase with the slope
+    assert ratio == pytest.approx(expected, rel=tolerance)

@@ -254,7 +254,8 @@ class BatchIrregularWaves(WaveBookkeeping):
     """waves.IrregularWaves with a sea of its own for each craft: the components of n one-craft
     IrregularWaves stacked into (n, K) arrays; update / elevation are IrregularWaves' equations
     (waves.long_wave_loads: Froude-Krylov / hydrostatic long-wave forces with hull averaging and
-    the linear damping of the orbital velocity, resolved into body axes; thesis sec. 7.3.1) row by row."""
+    the linear damping of the orbital velocity and the added mass of its acceleration, resolved into body
+    axes; thesis sec. 7.3.1) row by row."""
 
     def __init__(self, singles: Sequence[IrregularWaves]):
         super().__init__(len(singles))
@@ -272,6 +273,8 @@ class BatchIrregularWaves(WaveBookkeeping):
         self.pitch_stiffness, self.horizontal_gain = st('pitch_stiffness'), st('horizontal_gain')
         self.linear_damping = st('linear_damping')                         # (n, 3) [N s/m]
         self.lateral_force_depth = st('lateral_force_depth')               # (n,) [m] below G
+        self.added_mass = st('added_mass')                                 # (n, 4) [kg, kg m^2]
+        self.pitch_damping = st('pitch_damping')                           # (n,) [N m s/rad]
         self.peak_index = np.array([s.peak_index for s in singles], dtype=np.int64)
         self.g, self.length, self.beam, self.hull_averaging = s0.g, s0.length, s0.beam, s0.hull_averaging
         self._reset_crests()

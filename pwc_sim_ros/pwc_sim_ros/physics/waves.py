@@ -335,7 +335,8 @@ def sample_spreading(rng: np.random.Generator, size: int, s: float | None) -> np
 
 
 def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_stiffness,
-                    pitch_stiffness, horizontal_gain, linear_damping, lateral_force_depth=0.0) -> np.ndarray:
+                    pitch_stiffness, horizontal_gain, linear_damping, lateral_force_depth=0.0,
+                    added_mass=(0.0, 0.0, 0.0, 0.0), pitch_damping=0.0, craft_velocity=None) -> np.ndarray:
     """Body-frame generalised force (n, 6) of an irregular sea on a short craft [N, N m].
 
     a, kx, ky, arg: (n, K) hull-averaged amplitudes [m], wave-number components along
@@ -369,6 +370,30 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     the hull's largest righting moment m g GZ_max = 802 N m).
     Moments: K = -m g GM_T dzeta/dy_l, M = +m g GM_L dzeta/dx_l (small-angle, as the
     plant's eq. 38 restoring).
+
+    Added mass and pitch damping on the motion relative to the water (the rest of the
+    relative-motion form; strip theory's diffraction terms in the long-wave limit, Salvesen,
+    Tuck & Faltinsen 1970; Newman 1977 sec. 6.17): the plant's radiation forces are
+    -A nu_dot - D_lin nu, and on the motion relative to the water they are
+    -A (nu_dot - a_w) - D_lin (nu - v_w), so the sea supplies + A a_w besides + D_lin v_w.
+    ``added_mass`` (4,) or (n, 4): X_udot, Y_vdot, Z_wdot [kg] and M_qdot [kg m^2], the
+    plant's (``CraftParameters.added_mass``). a_w is the water's acceleration along the
+    craft's path, d/dt v_w(x_G(t), t): per component a omega omega_e with the encounter
+    frequency omega_e = omega - kx u - ky v (``craft_velocity`` (n, 2): body u, v [m/s];
+    None: the fixed point, omega_e = omega), so that a craft carried with the water meets
+    no hydrodynamic force at all. The sway part acts at G, where the plant's added mass
+    acts (its M_A is diagonal, no sway-roll coupling): there a craft carried sideways by a
+    long beam wave has no relative velocity left, so the linear sway damping's moment at
+    z_h vanishes too. Without it that damping supplied the missing Y_vdot a_w through a lag
+    behind the water, at z_h, and its roll moment z_h Y_vdot g dzeta/dy_l (0.23 of the wave's
+    roll moment) held the roll of a free-floating craft in a Tp 12 s beam sea to 0.88 of
+    the slope's (1.10 with z_h = 0: the spectrum's short-wave tail near the roll resonance),
+    and a craft at 5 m/s in a bow sea rolled off the slope the estimator reads as a buoy's
+    (direction +20 deg at Tp 9 s). Pitch: the pitch damping acts on q - dtheta_w/dt and the
+    added inertia on q_dot - d^2theta_w/dt^2, theta_w = dzeta/dx_l the wave's slope along the
+    heading (strip theory's heave terms times x, integrated: B55 and M_qdot act on the
+    relative pitch as B33 and Z_wdot on the relative heave). ``pitch_damping``: the plant's
+    linear pitch damping [N m s/rad], scalar or (n,).
     """
     c, s = np.cos(arg), np.sin(arg)
     zeta = np.sum(a * c, axis=1)
@@ -382,12 +407,27 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
                                np.sum(a * omega * s, axis=1), phi, theta)
     d = np.asarray(linear_damping, dtype=float)
     d = d[None, :] if d.ndim == 1 else d
+    # the water's acceleration and the wave slope's rates along the craft's path
+    if craft_velocity is None:
+        omega_e = np.broadcast_to(omega, arg.shape)
+    else:
+        cv = np.asarray(craft_velocity, dtype=float)
+        omega_e = omega - kx * cv[:, 0:1] - ky * cv[:, 1:2]
+    aw = a * omega * omega_e
+    ax, ay, az = level_to_body(-np.sum(aw * s * kx / np.where(k > 0.0, k, 1.0), axis=1),
+                               -np.sum(aw * s * ky / np.where(k > 0.0, k, 1.0), axis=1),
+                               np.sum(aw * c, axis=1), phi, theta)
+    slope_x_rate = np.sum(a * kx * omega_e * c, axis=1)
+    slope_x_accel = -np.sum(a * kx * omega_e * omega_e * s, axis=1)
+    m_a = np.asarray(added_mass, dtype=float)
+    m_a = m_a[None, :] if m_a.ndim == 1 else m_a
     tau = np.zeros((len(zeta), 6))
-    tau[:, 0] = fx + d[:, 0] * vx
-    tau[:, 1] = fy + d[:, 1] * vy
-    tau[:, 2] = fz + d[:, 2] * vz
+    tau[:, 0] = fx + d[:, 0] * vx + m_a[:, 0] * ax
+    tau[:, 1] = fy + d[:, 1] * vy + m_a[:, 1] * ay
+    tau[:, 2] = fz + d[:, 2] * vz + m_a[:, 2] * az
     tau[:, 3] = -roll_stiffness * slope_y - np.asarray(lateral_force_depth, dtype=float) * d[:, 1] * vy
-    tau[:, 4] = pitch_stiffness * slope_x
+    tau[:, 4] = (pitch_stiffness * slope_x + np.asarray(pitch_damping, dtype=float) * slope_x_rate
+                 + m_a[:, 3] * slope_x_accel)
     return tau
 
 
@@ -432,8 +472,11 @@ class IrregularWaves(_WaveBase):
     on the velocity through still water; the sea adds D_lin times the surface's
     orbital velocity (``long_wave_loads``), so they act on the velocity relative
     to the water. ``linear_damping``: those three coefficients [N s/m], by
-    default CraftParameters' (the plant node passes its craft's). No radiation
-    or diffraction beyond that, no second-order drift force.
+    default CraftParameters' (the plant node passes its craft's). The added mass
+    and the pitch damping act on the motion relative to the water as well
+    (``long_wave_loads``: the long-wave diffraction terms); ``added_mass``
+    (X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]) and ``pitch_damping``
+    [N m s/rad] default to CraftParameters'. No second-order drift force.
 
     Phase and hits: r is the phase of the peak component at the craft, so r = 0
     when one of its crests passes the CG; r runs forward in time whatever the
@@ -449,7 +492,8 @@ class IrregularWaves(_WaveBase):
                  waterplane_area: float = WATERPLANE_AREA, length: float = CRAFT_LENGTH,
                  beam: float = CRAFT_BEAM, gm_t: float = GM_T, gm_l: float = GM_L,
                  horizontal_coefficient: float = 1.0, hull_averaging: bool = True,
-                 linear_damping=None, lateral_force_depth: float | None = None):
+                 linear_damping=None, lateral_force_depth: float | None = None,
+                 added_mass=None, pitch_damping: float | None = None):
         super().__init__(n, height, peak_period, direction)
         if peak_period <= 0.0:
             raise ValueError('peak period must be positive')
@@ -473,6 +517,13 @@ class IrregularWaves(_WaveBase):
         if lateral_force_depth is None:
             lateral_force_depth = CraftParameters().lateral_force_depth
         self.lateral_force_depth = float(lateral_force_depth)            # z_h [m] below G
+        if added_mass is None:
+            m_a = CraftParameters().added_mass
+            added_mass = (m_a[0], m_a[1], m_a[2], m_a[4])
+        self.added_mass = np.array(added_mass, dtype=float)              # X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]
+        if pitch_damping is None:
+            pitch_damping = CraftParameters().pitch_damping_linear
+        self.pitch_damping = float(pitch_damping)                        # [N m s/rad]
 
         rng = np.random.default_rng(seed)
         k_n = int(n_components)
@@ -534,7 +585,8 @@ def irregular_sea_update(w, t: float, eta: np.ndarray, nu: np.ndarray) -> np.nda
         a = a * (np.sinc(kx * (w.length / (2.0 * math.pi)))
                  * np.sinc(ky * (w.beam / (2.0 * math.pi))))
     tau = long_wave_loads(a, kx, ky, w.omega, arg, eta[:, 3], eta[:, 4], w.heave_stiffness, w.roll_stiffness,
-                          w.pitch_stiffness, w.horizontal_gain, w.linear_damping, w.lateral_force_depth)
+                          w.pitch_stiffness, w.horizontal_gain, w.linear_damping, w.lateral_force_depth,
+                          w.added_mass, w.pitch_damping, nu[:, :2])
 
     # encounter phase of the peak component, and hits (crest passing the CG)
     gamma = wrap_angle(w.direction - psi)
