@@ -33,7 +33,9 @@ Q = int phi n_z ds (midpoint rule, both halves) and
 
 Limits (tested): nu -> inf gives G -> ln r - ln r1 (phi = 0 on the surface), i.e. exactly the problem
 whose Lewis-form closed form ``added_mass.lewis_heave`` evaluates; b33 -> 0 as omega -> 0 and as omega ->
-inf; a33 -> +inf logarithmically as omega -> 0.
+inf; a33 -> +inf logarithmically as omega -> 0; in long waves b33 -> rho omega B_wl^2 (B_wl = 2 b_s the
+waterline beam; the 2-D Haskind relation with the Froude-Krylov force rho g a B_wl, Newman 1962), measured
+within 0.11 % at omega^2 b / g = 1e-4 for the semicircle and the hull's aft section.
 
 Irregular frequencies.  A source distribution on the contour also solves the interior Dirichlet
 problem with the free-surface condition on the inner waterline; at its eigenfrequencies the equations
@@ -367,6 +369,11 @@ def report() -> dict:
     pitch = natural_mode(hr, 'pitch', cp.pitch_stiffness, cp.inertia[1])
     heave_v = natural_mode(hull, 'heave', cp.heave_stiffness, cp.mass)
     pitch_v = natural_mode(hull, 'pitch', cp.pitch_stiffness, cp.inertia[1])
+    hs = Hydrostatics(pwc_hull())
+    c33_hull = hr.rho * GRAVITY * hs.waterplane_inertia()[2]          # rho g A_wp of the hull's waterplane
+    c55_hull = cp.mass * GRAVITY * hs.gm_l()                          # m g GM_L of the hull
+    heave_h = natural_mode(hr, 'heave', c33_hull, cp.mass)
+    pitch_h = natural_mode(hr, 'pitch', c55_hull, cp.inertia[1])
     inf = hr.at(math.inf)
     rows = [hr.at(w) for w in OMEGAS]
     return {
@@ -374,7 +381,8 @@ def report() -> dict:
         'rho_kg_m3': hr.rho, 'contour': 'lewis (added_mass.py sections), Frank close-fit',
         'panels_per_half_section': PANELS,
         'table': [{'omega_rad_s': r.omega, 'A33_kg': round(r.a33, 1), 'B33_N_s_m': round(r.b33, 1),
-                   'A55_kg_m2': round(r.a55, 1), 'B55_N_m_s_rad': round(r.b55, 1)} for r in rows],
+                   'A55_kg_m2': round(r.a55, 1), 'B55_N_m_s_rad': round(r.b55, 1),
+                   'A35_kg_m': round(r.a35, 1), 'B35_N_s': round(r.b35, 1)} for r in rows],
         'infinite_frequency': {'A33_kg': round(inf.a33, 1), 'A55_kg_m2': round(inf.a55, 1),
                                'added_mass_py_Z_wdot_kg': round(a33_inf, 1),
                                'added_mass_py_M_qdot_kg_m2': round(a55_inf, 1)},
@@ -387,6 +395,9 @@ def report() -> dict:
         'hull_v_sections': {'heave_omega_n': round(heave_v.omega_n, 3), 'heave_zeta': round(heave_v.zeta, 3),
                             'A33_inf_kg': round(hull.at(math.inf).a33, 1),
                             'pitch_omega_n': round(pitch_v.omega_n, 3), 'pitch_zeta': round(pitch_v.zeta, 3)},
+        'with_hull_stiffness': {'C33_N_m': round(c33_hull, 1), 'heave_omega_n': round(heave_h.omega_n, 3),
+                                'heave_zeta': round(heave_h.zeta, 3), 'C55_N_m_rad': round(c55_hull, 1),
+                                'pitch_omega_n': round(pitch_h.omega_n, 3), 'pitch_zeta': round(pitch_h.zeta, 3)},
         'plant_now': {'Z_wdot_kg': round(cp.added_mass[2], 4), 'M_qdot_kg_m2': round(cp.added_mass[4], 4),
                       'heave_damping_linear_N_s_m': cp.heave_damping_linear,
                       'pitch_damping_linear_N_m_s_rad': cp.pitch_damping_linear},
@@ -412,6 +423,10 @@ def main() -> None:
     v = doc['hull_v_sections']
     print(f"on the hull's own V sections: A33(inf) {v['A33_inf_kg']} kg; heave omega_n {v['heave_omega_n']}, "
           f"zeta {v['heave_zeta']}; pitch omega_n {v['pitch_omega_n']}, zeta {v['pitch_zeta']}")
+    w = doc['with_hull_stiffness']
+    print(f"with the hull's own stiffnesses (rho g A_wp {w['C33_N_m']} N/m, m g GM_L {w['C55_N_m_rad']} N m/rad): "
+          f"heave omega_n {w['heave_omega_n']}, zeta {w['heave_zeta']}; pitch omega_n {w['pitch_omega_n']}, "
+          f"zeta {w['pitch_zeta']}")
     print(json.dumps(doc))
 
 
