@@ -100,7 +100,8 @@ def test_infinite_frequency_limit_is_the_lewis_closed_form_of_added_mass_py():
 def test_long_wave_damping_is_rho_omega_beam_squared(shape):
     """omega -> 0: b33 -> rho omega B_wl^2 = 4 rho omega b^2 for any section, whatever its shape.
     Derivation a reviewer can redo: the radiated energy flux on both sides rho g^2 A_r^2 / (2 omega) against
-    B omega^2 / 2 gives b33 = rho g^2 (A_r / xi)^2 / omega^3; the 2-D Haskind relation |X3| = rho g a (A_r / xi) / nu
+    B omega^2 / 2 gives b33 = rho g^2 (A_r / xi)^2 / omega^3; the 2-D Haskind relation
+    |X3| = rho g a (A_r / xi) / nu
     and the long-wave Froude-Krylov force |X3| = rho g a B_wl give A_r / xi = nu B_wl (Newman 1962,
     "The exciting forces on fixed bodies in waves"; Faltinsen 1990, "Sea loads", ch. 3).  Tolerance: at
     omega^2 b / g = 1e-4 within 0.5 % (measured 0.11 % for the semicircle), and the ratio rises towards 1."""
@@ -174,7 +175,8 @@ def test_natural_frequencies_are_solved_with_the_frequency_dependent_added_mass(
     # the figures docs/plant.md quotes
     assert h['omega_n_rad_s'] == pytest.approx(heave.omega_n, abs=1e-3) == pytest.approx(6.58, abs=0.01)
     assert p['omega_n_rad_s'] == pytest.approx(4.23, abs=0.01)
-    assert h['damping_ratio'] == pytest.approx(0.24, abs=0.01) and p['damping_ratio'] == pytest.approx(0.41, abs=0.01)
+    assert h['damping_ratio'] == pytest.approx(0.24, abs=0.01)
+    assert p['damping_ratio'] == pytest.approx(0.41, abs=0.01)
     # the radiation damping is well above the plant's current linear estimates (1500 N s/m, 300 N m s/rad)
     assert heave.damping > 2.0 * cp.heave_damping_linear and pitch.damping > 5.0 * cp.pitch_damping_linear
 

@@ -19,8 +19,8 @@ omega^2 / g, source at (eta, zeta), s = (z + zeta) + i |y - eta|:
 
     G = ln r + ln r1 - 2 Re[F(s) + ln s] - 2 pi i exp(nu s),     F(s) = exp(nu s) E1(nu s)
 
-(r to the source, r1 = |s| to its image above the surface; Wehausen & Laitone 1960 eq. 13.17 in this
-form: -2 PV int_0^inf exp(k (z+zeta)) cos(k (y-eta)) / (k - nu) dk = -2 Re F(s) + 2 pi exp(nu a) sin(nu b),
+(r to the source, r1 = |s| to its image above the surface; the classical deep-water source of Wehausen &
+Laitone 1960, written here with -2 PV int_0^inf exp(k (z+zeta)) cos(k (y-eta)) / (k - nu) dk = -2 Re F(s) + 2 pi exp(nu a) sin(nu b),
 a = z + zeta, b = |y - eta| (``wave_integral``, tested against direct quadrature), plus the outgoing
 wave -2 pi i exp(nu a) cos(nu b)).  G satisfies nu G = dG/dz on z = 0 and radiates exp(i (nu |y| - omega t)).
 The source integrals of ln r and ln r1 over a segment are closed forms (``_segment_log``); the smooth
@@ -42,7 +42,7 @@ problem with the free-surface condition on the inner waterline; at its eigenfreq
 are singular and a33, b33 show spikes (Frank 1967; John 1950).  Measured with this code: the semicircle's
 first one in heave at nu R = 4.78 (a33 5.8 % low there, smooth outside nu R 4.74-4.84; Ursell's multipole
 solution has none), the hull's aft Lewis section (b_s 0.581 m, d_s 0.232 m) at omega = 8.0 rad/s
-(nu b_s = 3.8; b33 off by more than 1 % from 7.8 to beyond 8.5 rad/s).  No suppression (lid method) is
+(nu b_s = 3.8; b33 more than 1 % off its trend from 7.9 to about 8.5 rad/s).  No suppression (lid method) is
 applied; the module's results are for omega <= 7.5 rad/s (``OMEGA_MAX``), which holds both natural
 frequencies (heave 6.58, pitch 4.23 rad/s); ``irregular_frequency_check`` measures the smoothness.
 
@@ -60,9 +60,10 @@ Strip theory at zero speed (Salvesen, Tuck & Faltinsen 1970, the U = 0 terms)
 x from G (forward +), sections of ``added_mass.hull_sections`` (the 41 upright stations of
 ``hydrostatics.pwc_hull`` at 348 kg, draught 0.232 m), Simpson weights (``integration_weights``):
 A33 = int a33 dx, B33 = int b33 dx, A55 = int x^2 a33 dx, B55 = int x^2 b33 dx, A35 = A53 = -int x a33 dx,
-B35 = B53 = -int x b33 dx (printed; the natural frequencies below are uncoupled, as the plant's equations are).
+B35 = B53 = -int x b33 dx (printed; the natural frequencies below are uncoupled, as the plant's
+equations are).
 No end correction (3-D effects lower the coefficients of a hull with L / B_wl about 3 by very roughly
-10-30 %) and no forward speed: at speed STF adds U / omega^2 terms to the pitch coefficients and the hull
+10-30 %) and no forward speed: at speed STF adds U / omega and U^2 / omega^2 terms to the pitch coefficients and the hull
 planes (Zarnick's wedge strips), which this module does not model.
 
 Natural frequencies, consistent with the frequency-dependent added mass: omega_n solves
@@ -84,7 +85,9 @@ from pwc_sim_ros.physics.added_mass import Sections, hull_sections, lewis_coeffi
 from pwc_sim_ros.physics.hydrostatics import RHO_SEA_WATER, Hydrostatics, integration_weights, pwc_hull
 
 GRAVITY = 9.81           # [m/s^2], Table 2 (the plant's g)
-PANELS = 32              # segments per half contour (Richardson with 16): semicircle A(inf) within 0.06 %, a33 within 0.3 % and b33 within 2 % of Ursell (nu R <= 2)
+# segments per half contour (Richardson with 16): semicircle A(inf) within 0.06 %, a33 within 0.3 % and
+# b33 within 2.1 % of Ursell's multipoles for nu R 0.1-2 (tests/test_radiation.py)
+PANELS = 32
 OMEGA_MAX = 7.5          # [rad/s], below the hull's first irregular frequency (8.0 rad/s, module docstring)
 GAUSS_POINTS = 6         # Gauss-Legendre points per segment for the smooth wave part of G
 _XG, _WG = np.polynomial.legendre.leggauss(GAUSS_POINTS)
@@ -98,7 +101,8 @@ def _f(nu: float, s: np.ndarray) -> np.ndarray:
 
 
 def wave_integral(nu: float, a, b) -> np.ndarray:
-    """PV int_0^inf exp(k a) cos(k b) / (k - nu) dk for a < 0, b >= 0 [1]: Re F(a + i b) - pi exp(nu a) sin(nu b)."""
+    """PV int_0^inf exp(k a) cos(k b) / (k - nu) dk [1] for a < 0, b >= 0 [m], nu [1/m]:
+    Re F(a + i b) - pi exp(nu a) sin(nu b)."""
     a, b = np.asarray(a, float), np.abs(np.asarray(b, float))
     return np.real(_f(nu, a + 1j * b)) - math.pi * np.exp(nu * a) * np.sin(nu * b)
 
@@ -180,7 +184,8 @@ def _frank_solve(points: np.ndarray, omega: float, rho: float, g: float) -> tupl
     gy[idx, idx], gz[idx, idx] = math.pi * normal[:, 0], math.pi * normal[:, 1]     # self: the jump pi
     vi, gyi, gzi = _segment_log(s1 * flip_z, s2 * flip_z, xm, zm)
     pot = (v + image_sign * vi).astype(complex)
-    dn = ((gy + image_sign * gyi) * normal[:, 0, None] + (gz + image_sign * gzi) * normal[:, 1, None]).astype(complex)
+    dn = ((gy + image_sign * gyi) * normal[:, 0, None]
+          + (gz + image_sign * gzi) * normal[:, 1, None]).astype(complex)
     if not infinite:
         # smooth wave part -2 Re[F + ln s] - 2 pi i exp(nu s), Gauss-Legendre on each source segment
         xs = 0.5 * (s1 + s2)[None, :, :] + 0.5 * _XG[:, None, None] * (s2 - s1)[None, :, :]    # (gp, 2n, 2)
@@ -225,17 +230,17 @@ def ursell_semicircle(radius: float, omega: float, multipoles: int = 12, rho: fl
     nu = omega * omega / g
     k = nu * radius                                                # nondimensional, lengths in R
     t = np.linspace(0.0, 0.5 * math.pi, 4 * multipoles + 1)[1:-1]
-    cols, dcols = [], []
-    # wave source at the origin on r = 1: value and d/dr (numerical d/dr, the term is smooth on r = 1)
+
     def g0(r):
         a, b = -r * np.cos(t), r * np.sin(t)
         return -2.0 * wave_integral(k, a, b) - 2j * math.pi * np.exp(k * a) * np.cos(k * b)
+
+    # d/dr on r = 1 of the wave source (central difference, step 1e-5 R: the term is smooth there)
+    # and of the multipoles (closed form)
     h = 1e-5
-    cols.append(g0(1.0))
-    dcols.append((g0(1.0 + h) - g0(1.0 - h)) / (2.0 * h))
+    dcols = [(g0(1.0 + h) - g0(1.0 - h)) / (2.0 * h)]
     for mm in range(1, multipoles + 1):
         n2, n1 = 2 * mm, 2 * mm - 1
-        cols.append(np.cos(n2 * t) + k / n1 * np.cos(n1 * t) + 0j)
         dcols.append(-n2 * np.cos(n2 * t) - k * np.cos(n1 * t) + 0j)
     a_mat = np.array(dcols).T
     rhs = -np.cos(t) + 0j                                          # d phi / dr = n_z = -cos t (unit R)
@@ -397,7 +402,8 @@ def report() -> dict:
                             'pitch_omega_n': round(pitch_v.omega_n, 3), 'pitch_zeta': round(pitch_v.zeta, 3)},
         'with_hull_stiffness': {'C33_N_m': round(c33_hull, 1), 'heave_omega_n': round(heave_h.omega_n, 3),
                                 'heave_zeta': round(heave_h.zeta, 3), 'C55_N_m_rad': round(c55_hull, 1),
-                                'pitch_omega_n': round(pitch_h.omega_n, 3), 'pitch_zeta': round(pitch_h.zeta, 3)},
+                                'pitch_omega_n': round(pitch_h.omega_n, 3),
+                                'pitch_zeta': round(pitch_h.zeta, 3)},
         'plant_now': {'Z_wdot_kg': round(cp.added_mass[2], 4), 'M_qdot_kg_m2': round(cp.added_mass[4], 4),
                       'heave_damping_linear_N_s_m': cp.heave_damping_linear,
                       'pitch_damping_linear_N_m_s_rad': cp.pitch_damping_linear},
@@ -414,17 +420,20 @@ def main() -> None:
               f"{r['B55_N_m_s_rad']:14.1f}")
     inf = doc['infinite_frequency']
     print(f"{'inf':>11} {inf['A33_kg']:9.1f} {0.0:10.1f} {inf['A55_kg_m2']:11.1f} {0.0:14.1f}"
-          f"   (added_mass.py: Z_wdot {inf['added_mass_py_Z_wdot_kg']} kg, M_qdot {inf['added_mass_py_M_qdot_kg_m2']} kg m^2)")
+          f"   (added_mass.py: Z_wdot {inf['added_mass_py_Z_wdot_kg']} kg, "
+          f"M_qdot {inf['added_mass_py_M_qdot_kg_m2']} kg m^2)")
     h, p = doc['heave'], doc['pitch']
     print(f"heave: omega_n {h['omega_n_rad_s']} rad/s (C33 {h['stiffness_N_m']} N/m, m {h['mass_kg']} kg, "
           f"A33 {h['A33_kg']} kg), B33 {h['B33_N_s_m']} N s/m, damping ratio {h['damping_ratio']}")
-    print(f"pitch: omega_n {p['omega_n_rad_s']} rad/s (C55 {p['stiffness_N_m_rad']} N m/rad, I_yy {p['I_yy_kg_m2']}"
-          f" kg m^2, A55 {p['A55_kg_m2']} kg m^2), B55 {p['B55_N_m_s_rad']} N m s/rad, damping ratio {p['damping_ratio']}")
+    print(f"pitch: omega_n {p['omega_n_rad_s']} rad/s (C55 {p['stiffness_N_m_rad']} N m/rad, "
+          f"I_yy {p['I_yy_kg_m2']} kg m^2, A55 {p['A55_kg_m2']} kg m^2), B55 {p['B55_N_m_s_rad']} N m s/rad, "
+          f"damping ratio {p['damping_ratio']}")
     v = doc['hull_v_sections']
     print(f"on the hull's own V sections: A33(inf) {v['A33_inf_kg']} kg; heave omega_n {v['heave_omega_n']}, "
           f"zeta {v['heave_zeta']}; pitch omega_n {v['pitch_omega_n']}, zeta {v['pitch_zeta']}")
     w = doc['with_hull_stiffness']
-    print(f"with the hull's own stiffnesses (rho g A_wp {w['C33_N_m']} N/m, m g GM_L {w['C55_N_m_rad']} N m/rad): "
+    print(f"with the hull's own stiffnesses (rho g A_wp {w['C33_N_m']} N/m, "
+          f"m g GM_L {w['C55_N_m_rad']} N m/rad): "
           f"heave omega_n {w['heave_omega_n']}, zeta {w['heave_zeta']}; pitch omega_n {w['pitch_omega_n']}, "
           f"zeta {w['pitch_zeta']}")
     print(json.dumps(doc))
