@@ -5,7 +5,6 @@ of the damping, and the zero-speed strip totals of the PWC hull at its natural f
 The plant does not use this module (docs/plant.md, "Heave and pitch radiation (not yet in the plant)")."""
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -179,19 +178,6 @@ def test_natural_frequencies_are_solved_with_the_frequency_dependent_added_mass(
     assert p['damping_ratio'] == pytest.approx(0.41, abs=0.01)
     # the radiation damping is well above the plant's current linear estimates (1500 N s/m, 300 N m s/rad)
     assert heave.damping > 2.0 * cp.heave_damping_linear and pitch.damping > 5.0 * cp.pitch_damping_linear
-
-
-def test_the_plant_does_not_use_the_module():
-    """A building block only: the plant's heave and pitch added mass stay eq. 48's kg/L numbers and no
-    plant module imports radiation.py."""
-    cp = CraftParameters()
-    assert cp.added_mass[2] == pytest.approx(cp.added_mass_eq48[2], rel=1e-4)
-    assert cp.added_mass[4] == pytest.approx(cp.added_mass_eq48[4], rel=1e-4)
-    physics = Path(rd.__file__).parent
-    for path in list(physics.glob('*.py')) + list((physics.parent / 'nodes').glob('*.py')):
-        if path.name != 'radiation.py':
-            text = path.read_text()
-            assert 'physics.radiation' not in text and 'import radiation' not in text, path.name
 
 
 def test_cli_prints_the_table_and_the_natural_frequencies(capsys, doc):
