@@ -132,17 +132,17 @@ def test_regular_wave_height_period_direction_and_phase(name, gamma_deg):
     assert abs(err) < 0.05
 
 
-@pytest.mark.parametrize('gamma_deg, tp, raw_bias_deg',
-                         [(135.0, 9.0, 8.0), (135.0, 4.0, 8.0), (45.0, 9.0, 0.0)])
+@pytest.mark.parametrize('gamma_deg, tp, raw_bias_deg', [(135.0, 9.0, 4.0), (45.0, 9.0, 4.0)])
 def test_the_craft_s_roll_and_pitch_response_is_undone_before_the_direction(gamma_deg, tp, raw_bias_deg):
     """A craft that does not lie in the surface: its roll is the transverse slope through
     roll_response (the hull's lateral force z_h below G turns the sway velocity relative to the
-    water into a roll moment: 0.65 of the slope in a bow sea of Tp 9 s at 5 m/s) and its pitch the
+    water into a roll moment: 0.94 of the slope in a bow sea of Tp 9 s at 5 m/s) and its pitch the
     longitudinal slope plus the Munk moment's term (1.13 of it there), as the plant's craft
-    (docs/sea_state_estimator.md "Bow seas of Tp 9 s"). Read as a buoy the direction is 10-15 deg
-    toward head seas in a bow sea and Tp long with it (in a quartering sea roll 0.92 and pitch
-    0.87 nearly cancel); with the response undone, the sea's own direction within 3 deg and its
-    period within 2 %."""
+    (docs/sea_state_estimator.md "Bow seas of Tp 9 s"). Read as a buoy the direction is 5.6 deg off
+    in that bow sea (6.6 in a quartering one) and Tp long with it; with the response undone, the
+    sea's own direction within 1 deg (measured 0.0-0.1) and its period within 2 %. (At Tp 4 s the
+    raw reading is only 1.7 deg off: too little to tell the correction from the estimator's own
+    resolution, so it is not a case here.)"""
     hs, heading, speed = 1.2, 0.3, 5.0
     beta = wrap_angle(heading + math.radians(gamma_deg))
     craft = SeaEstimatorParams()
@@ -154,7 +154,7 @@ def test_the_craft_s_roll_and_pitch_response_is_undone_before_the_direction(gamm
     e_raw, e = raw.current(t_end), fixed.current(t_end)
     err_raw = math.degrees(wrap_angle(e_raw.wave_direction - beta))
     assert err_raw > raw_bias_deg                             # the bias the correction removes
-    assert abs(math.degrees(wrap_angle(e.wave_direction - beta))) < 3.0, err_raw
+    assert abs(math.degrees(wrap_angle(e.wave_direction - beta))) < 1.0, err_raw
     print(f'gamma {gamma_deg} Tp {tp}: raw {err_raw:+.1f} deg, Tp {e_raw.wave_period:.2f} s; corrected '
           f'{math.degrees(wrap_angle(e.wave_direction - beta)):+.1f} deg, Tp {e.wave_period:.2f} s')
     assert e.wave_period == pytest.approx(tp, rel=0.02)

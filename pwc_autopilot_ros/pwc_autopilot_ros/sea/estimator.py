@@ -34,18 +34,21 @@ Method (every update, over the last ``window`` s of valid samples):
    response", here in closed form from the hull constants, ``craft_*``):
    - roll (``roll_response``): the Froude-Krylov sway force accelerates the craft as the water at
      the fixed point (i omega V) while it meets the wave at omega_e, and it carries its sway added
-     mass A_22, so it does not drift with the orbital velocity V; the damping D_v of the relative
-     sway velocity acts at the hull's centre of lateral resistance z_h below G and rolls the
-     craft. Transverse slope read = G_r(omega, omega_e) x the wave's: 0.65 in a bow sea of Tp 9 s
-     at 5 m/s, 0.60 head, 0.79 beam, 0.92 quartering;
+     mass A_22 (met by the diffraction force along its path, at omega_e), so it does not drift
+     with the orbital velocity V; the damping D_v of the relative sway velocity acts at the hull's
+     centre of lateral resistance z_h below G and rolls the craft. Transverse slope read =
+     G_r(omega, omega_e) x the wave's: 0.94 in a bow sea of Tp 9 s at 5 m/s; beam-on the roll
+     resonance alone;
    - pitch (``pitch_response``, ``munk_coefficient``): the Munk moment -(A_11 - A_33) u w of a hull
      at surge speed u whose body heave velocity w is -d zeta / dt at the fixed point (a craft
      riding the surface), so theta = H_p (dzeta/dx + mu d zeta / dt), mu = (A_11 - A_33) u / C_55:
      longitudinal slope read 1.13 x in a bow sea of Tp 9 s, 0.87 x in a quartering one.
    Both are undone bin by bin over the peak, in the frame of the craft's mean heading, on the
    Doppler branch the direction picks (three passes of the fixed point). Measured on the plant
-   (docs/sea_state_estimator.md "Bow seas of Tp 9 s"): the craft's slopes are 0.70 / 1.12 of the
-   surface's at the CG in that bow sea, and the direction read 13 deg toward the head sea for it.
+   before its diffraction terms (docs/sea_state_estimator.md "Bow seas of Tp 9 s"): the craft's
+   slopes were 0.70 / 1.12 of the surface's at the CG in that bow sea, and the direction read
+   13 deg toward the head sea for it; with them the roll is 0.96 of the slope in a regular bow
+   wave (docs/plant.md "One frame"), and the roll model here is the one of that plant.
 5. Doppler undone, following-sea ambiguity resolved: with U the ground velocity along a
    candidate direction, omega_e = omega - omega^2 U / g (Fossen eq. 8.80 form,
    signed). Candidates: beta_a with +omega_e (0, 1 or 2 roots: two in following seas below
@@ -290,17 +293,20 @@ def roll_response(omega, omega_e, p: SeaEstimatorParams):
     wave of intrinsic frequency omega [rad/s] met at the signed encounter frequency omega_e
     [rad/s] (representation exp(i omega_e t) along the track).
 
-    Sway: (m + A_22) dv/dt = m dv_w/dt + D_v (v_w - v) with the Froude-Krylov force m dv_w/dt
-    = -m g dzeta/dy taken at the fixed point (the fluid's acceleration: i omega V), V = i (g /
-    omega) dzeta/dy the orbital sway velocity, so v - V = i V (omega m - omega_e (m + A_22)) /
-    (D_v + i omega_e (m + A_22)): a craft meeting the wave at omega_e != omega (or heavier than
-    the water it displaces, by A_22) does not drift with the water. The relative sway velocity's
-    damping force acts at z_h: K = z_h D_v (v - V). Roll:
+    Sway: (m + A_22) dv/dt = m dv_w/dt + A_22 Dv_w/Dt + D_v (v_w - v), with the Froude-Krylov
+    force m dv_w/dt = -m g dzeta/dy taken at the fixed point (the fluid's acceleration: i omega V)
+    and the diffraction force A_22 Dv_w/Dt along the craft's path (i omega_e V; the plant's
+    waves.long_wave_loads), V = i (g / omega) dzeta/dy the orbital sway velocity, so
+    v - V = i V m (omega - omega_e) / (D_v + i omega_e (m + A_22)): a craft meeting the wave at
+    omega_e != omega does not drift with the water. The relative sway velocity's damping force
+    acts at z_h: K = z_h D_v (v - V). Roll:
     (C_44 - I_44' omega_e^2 + i omega_e B_44) phi = -C_44 dzeta/dy + K, C_44 = m g GM_T, so
-    G_r = [C_44 + z_h D_v (g / omega) (omega m - omega_e (m + A_22)) / (D_v + i omega_e (m + A_22))]
+    G_r = [C_44 + z_h D_v (g / omega) m (omega - omega_e) / (D_v + i omega_e (m + A_22))]
           / (C_44 - I_44' omega_e^2 + i omega_e B_44).
-    Bow sea Tp 9 s at 5 m/s (omega 0.70, omega_e 0.87 rad/s): 0.65 (measured on the plant 0.70);
-    beam (omega_e = omega): 0.79 (0.86); quartering (omega_e 0.52): 0.92 (1.0)."""
+    Bow sea Tp 9 s at 5 m/s (omega 0.70, omega_e 0.87 rad/s): 0.94 (measured on the plant's
+    regular wave 0.96, tests/test_waves_on_plant.py); beam (omega_e = omega): the roll resonance
+    alone. (Before the plant's diffraction terms the numerator had omega m - omega_e (m + A_22):
+    0.65 in that bow sea.)"""
     w = np.asarray(omega, dtype=float)
     we = np.asarray(omega_e, dtype=float)
     m = p.craft_mass
@@ -308,16 +314,20 @@ def roll_response(omega, omega_e, p: SeaEstimatorParams):
     c44 = m * p.g * p.craft_gm_t
     dv = p.craft_sway_damping
     with np.errstate(divide='ignore', invalid='ignore'):
-        k = p.craft_lateral_force_depth * dv * (p.g / w) * (w * m - we * m2) / (dv + 1j * we * m2)
+        k = p.craft_lateral_force_depth * dv * (p.g / w) * m * (w - we) / (dv + 1j * we * m2)
     return (c44 + k) / (c44 - p.craft_roll_inertia * we * we + 1j * we * p.craft_roll_damping)
 
 
 def pitch_response(omega_e, p: SeaEstimatorParams):
-    """H_p = theta / (the pitch's forcing in slope units), complex: the pitch resonance
-    C_55 / (C_55 - I_55' omega_e^2 + i omega_e B_55), C_55 = m g GM_L (module docstring, 4a)."""
+    """H_p = theta / (the pitch's forcing in slope units), complex: the pitch resonance with the
+    pitch damping on the pitch relative to the wave slope (the plant's waves.long_wave_loads),
+    (C_55 + i omega_e B_55) / (C_55 - I_55' omega_e^2 + i omega_e B_55), C_55 = m g GM_L (module
+    docstring, 4a). The added inertia's share of the forcing, A_55 omega_e^2 (3.09 kg m^2 x at most
+    4 rad^2/s^2 against C_55 = 11,846 N m/rad: 0.1 %), is left out."""
     we = np.asarray(omega_e, dtype=float)
     c55 = p.craft_mass * p.g * p.craft_gm_l
-    return c55 / (c55 - p.craft_pitch_inertia * we * we + 1j * we * p.craft_pitch_damping)
+    b55 = 1j * we * p.craft_pitch_damping
+    return (c55 + b55) / (c55 - p.craft_pitch_inertia * we * we + b55)
 
 
 def munk_coefficient(u: float, p: SeaEstimatorParams) -> float:
