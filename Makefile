@@ -9,6 +9,9 @@ PY := $(VENV)/bin/python
 export PYTHONPATH := $(CURDIR)/pwc_msgs_py:$(CURDIR)/pwc_autopilot_ros:$(CURDIR)/pwc_sim_ros
 SCENARIO ?= config/scenarios/demo.yaml
 OUT ?= out/demo
+# two pytest-xdist workers, tests handed out one at a time in tests/conftest.py's order (longest first);
+# `make test TEST_WORKERS=` runs the suite serially
+TEST_WORKERS ?= -n 2 --dist load --maxschedchunk 1
 
 .PHONY: venv demo test bench clean
 
@@ -23,7 +26,7 @@ demo: venv
 	$(PY) -m pwc_sim_ros.scenario run $(SCENARIO) --out $(OUT)
 
 test: venv
-	$(PY) -m pytest
+	$(PY) -m pytest $(TEST_WORKERS)
 
 bench: venv
 	$(PY) -m pwc_sim_ros.bench_plant

@@ -201,6 +201,7 @@ def counter(rec, key):
 
 
 @pytest.mark.ros
+@pytest.mark.wall_clock
 def test_node_over_udp_nmea_chalmers_and_garbage(graph):
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import TwistStamped
@@ -301,6 +302,7 @@ def test_node_over_udp_nmea_chalmers_and_garbage(graph):
 
 
 @pytest.mark.ros
+@pytest.mark.wall_clock
 def test_node_over_tcp_client_and_serial_port(graph):
     """The same lines from a TCP server (arbitrary chunks, one reconnect) and from a serial port (a pty)."""
     import os

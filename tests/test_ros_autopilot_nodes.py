@@ -17,7 +17,7 @@ import pytest
 
 from ros_harness import RosGraph  # noqa: F401  (the graph fixture comes from conftest)
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 
 from pwc_msgs_py import topics  # noqa: E402
 from pwc_msgs_py.geodesy import LocalTangentPlane  # noqa: E402

@@ -21,7 +21,7 @@ from test_lead_wire_node import counter, diag_values, epoch, free_udp_port, knot
 from pwc_autopilot_ros.lead.authentication import SentenceSigner, generate_key_file, initial_counter
 from pwc_autopilot_ros.lead.drift_check import _radii
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 
 LAT0, LON0 = 57.6003, 11.6
 DLAT = 2e-5                                  # deg per 0.5 s epoch: 4.45 m/s due North

@@ -25,6 +25,7 @@ def _free_udp_port():
 
 
 @pytest.mark.ros
+@pytest.mark.wall_clock
 def test_status_goes_back_to_the_lead_boat_as_ppwcs(graph):
     from diagnostic_msgs.msg import DiagnosticStatus
     from pwc_msgs_py import topics

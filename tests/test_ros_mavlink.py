@@ -17,7 +17,7 @@ import time
 import pytest
 
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 
 KEY_HEX = bytes(range(101, 133)).hex()
 STEER_LIMIT = math.radians(24.0)

@@ -20,7 +20,7 @@ os.environ['MAVLINK20'] = '1'
 from test_mavlink_fuzz import mutate, vehicle_frames  # noqa: E402
 from test_ros_mavlink import compare_odom_with_truth, diag_values, free_port  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 
 FUZZ_SECONDS = 5.0
 MAX_DATAGRAMS = 15000

@@ -16,7 +16,7 @@ import pytest
 
 from test_ros_mavlink import Driver, actuator, call_service, diag_status, diag_values, free_port
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 
 KEY_HEX = bytes(range(7, 39)).hex()
 OTHER_KEY_HEX = bytes(range(40, 72)).hex()

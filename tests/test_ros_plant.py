@@ -17,7 +17,7 @@ from pwc_sim_ros.physics.craft_parameters import CraftParameters
 from pwc_sim_ros.physics.identification import NOMOTO_TARGETS, SURGE_TARGETS, fit_nomoto, fit_surge_step, \
     throttle_for_speed
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 
 IDEAL_ACTUATORS = {'throttle_time_constant': 0.0, 'steer_rate_deg': 1000.0}
 
