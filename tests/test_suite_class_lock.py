@@ -2,9 +2,11 @@
 runs in one worker, no other kind of test starts in another; two of the same class run side by side,
 and a test of the other class that waits goes next (a third wall_clock test queues behind it).
 The other worker is a separate process here, as an xdist worker is (flock(2) locks are per open file)."""
+import queue
 import subprocess
 import sys
 import textwrap
+import threading
 from pathlib import Path
 
 from conftest import _ClassLock
@@ -28,18 +30,18 @@ _OTHER = textwrap.dedent("""
 def _start(d: Path, cls: str) -> subprocess.Popen:
     src = _OTHER.format(tests=str(Path(__file__).parent), d=str(d), cls=cls)
     p = subprocess.Popen([sys.executable, '-c', src], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == 'ready'     # so a "not in yet" below is the lock, not a slow start
+    p.lines = queue.Queue()                          # its stdout lines, read by a thread (no buffering race)
+    threading.Thread(target=lambda: [p.lines.put(line.strip()) for line in p.stdout], daemon=True).start()
+    assert p.lines.get(timeout=60) == 'ready'        # so a "not in yet" below is the lock, not a slow start
     return p
 
 
 def _entered_within(p: subprocess.Popen, seconds: float) -> bool:
-    """True once the process has printed "in" (polled: the answer "not yet" is what is tested)."""
-    import selectors
-    sel = selectors.DefaultSelector()
-    sel.register(p.stdout, selectors.EVENT_READ)
-    ready = sel.select(seconds)
-    sel.close()
-    return bool(ready) and p.stdout.readline().strip() == 'in'
+    """True once the process has printed "in" (waited for: the answer "not yet" is what is tested)."""
+    try:
+        return p.lines.get(timeout=seconds) == 'in'
+    except queue.Empty:
+        return False
 
 
 def _end(p: subprocess.Popen) -> None:
