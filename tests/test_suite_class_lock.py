@@ -29,7 +29,8 @@ _OTHER = textwrap.dedent("""
 
 def _start(d: Path, cls: str) -> subprocess.Popen:
     src = _OTHER.format(tests=str(Path(__file__).parent), d=str(d), cls=cls)
-    p = subprocess.Popen([sys.executable, '-c', src], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, '-c', src], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                         text=True)
     p.lines = queue.Queue()                          # its stdout lines, read by a thread (no buffering race)
     threading.Thread(target=lambda: [p.lines.put(line.strip()) for line in p.stdout], daemon=True).start()
     assert p.lines.get(timeout=60) == 'ready'        # so a "not in yet" below is the lock, not a slow start
