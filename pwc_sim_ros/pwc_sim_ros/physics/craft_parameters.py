@@ -182,6 +182,13 @@ class CraftParameters:
         return tuple(float(x) for x in self.added_mass_diagonal)
 
     @property
+    def wave_added_mass(self) -> tuple:
+        """(X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]) of ``added_mass``: the terms the irregular
+        sea's relative-motion excitation puts on the water's acceleration (waves.long_wave_loads)."""
+        m_a = self.added_mass
+        return (m_a[0], m_a[1], m_a[2], m_a[4])
+
+    @property
     def added_mass_eq48(self) -> tuple:
         """Diagonal of M_A by eq. 48 with the thesis's rho in kg/L (``rho_added_mass``), for comparison."""
         m, L, a, b, rho = self.mass, self.length, self.draught, self.half_width, self.rho_added_mass

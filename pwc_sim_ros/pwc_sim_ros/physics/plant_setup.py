@@ -110,8 +110,7 @@ class SimulatedCraft:
                                         linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear,
                                                         craft.heave_damping_linear),
                                         lateral_force_depth=craft.lateral_force_depth,
-                                        added_mass=(craft.added_mass[0], craft.added_mass[1],
-                                                    craft.added_mass[2], craft.added_mass[4]),
+                                        added_mass=craft.wave_added_mass,
                                         pitch_damping=craft.pitch_damping_linear)
         # waves.start_time: the waves join the plant's disturbances at that plant time.
         self.waves_start_time = float(values.get('waves.start_time', 0.0))

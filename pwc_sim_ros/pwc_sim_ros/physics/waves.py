@@ -400,7 +400,8 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     slope_x = np.sum(a * kx * s, axis=1)
     slope_y = np.sum(a * ky * s, axis=1)
     k = np.hypot(kx, ky)
-    ac = a * omega * c / np.where(k > 0.0, k, 1.0)
+    k_safe = np.where(k > 0.0, k, 1.0)                 # the divisor of k_x / k, k_y / k
+    ac = a * omega * c / k_safe
     fx, fy, fz = level_to_body(-horizontal_gain * slope_x, -horizontal_gain * slope_y,
                                -heave_stiffness * zeta, phi, theta)
     vx, vy, vz = level_to_body(np.sum(ac * kx, axis=1), np.sum(ac * ky, axis=1),
@@ -414,11 +415,12 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
         cv = np.asarray(craft_velocity, dtype=float)
         omega_e = omega - kx * cv[:, 0:1] - ky * cv[:, 1:2]
     aw = a * omega * omega_e
-    ax, ay, az = level_to_body(-np.sum(aw * s * kx / np.where(k > 0.0, k, 1.0), axis=1),
-                               -np.sum(aw * s * ky / np.where(k > 0.0, k, 1.0), axis=1),
+    aws = aw * s
+    ax, ay, az = level_to_body(-np.sum(aws * kx / k_safe, axis=1), -np.sum(aws * ky / k_safe, axis=1),
                                np.sum(aw * c, axis=1), phi, theta)
-    slope_x_rate = np.sum(a * kx * omega_e * c, axis=1)
-    slope_x_accel = -np.sum(a * kx * omega_e * omega_e * s, axis=1)
+    ake = a * kx * omega_e
+    slope_x_rate = np.sum(ake * c, axis=1)
+    slope_x_accel = -np.sum(ake * omega_e * s, axis=1)
     m_a = np.asarray(added_mass, dtype=float)
     m_a = m_a[None, :] if m_a.ndim == 1 else m_a
     tau = np.zeros((len(zeta), 6))
@@ -518,8 +520,7 @@ class IrregularWaves(_WaveBase):
             lateral_force_depth = CraftParameters().lateral_force_depth
         self.lateral_force_depth = float(lateral_force_depth)            # z_h [m] below G
         if added_mass is None:
-            m_a = CraftParameters().added_mass
-            added_mass = (m_a[0], m_a[1], m_a[2], m_a[4])
+            added_mass = CraftParameters().wave_added_mass
         self.added_mass = np.array(added_mass, dtype=float)              # X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]
         if pitch_damping is None:
             pitch_damping = CraftParameters().pitch_damping_linear
