@@ -275,6 +275,13 @@ class BatchIrregularWaves(WaveBookkeeping):
         self.lateral_force_depth = st('lateral_force_depth')               # (n,) [m] below G
         self.added_mass = st('added_mass')                                 # (n, 4) [kg, kg m^2]
         self.pitch_damping = st('pitch_damping')                           # (n,) [N m s/rad]
+        terms = [s.speed_terms for s in singles]                           # STRIP_THEORY's speed terms or None
+        if all(t is None for t in terms):
+            self.speed_terms = None
+        elif any(t is None for t in terms):
+            raise ValueError('BatchIrregularWaves: the craft must all have or all lack the pitch speed terms')
+        else:
+            self.speed_terms = tuple(np.array(col, dtype=float) for col in zip(*terms))   # 4 x (n,)
         self.peak_index = np.array([s.peak_index for s in singles], dtype=np.int64)
         self.g, self.length, self.beam, self.hull_averaging = s0.g, s0.length, s0.beam, s0.hull_averaging
         self._reset_crests()

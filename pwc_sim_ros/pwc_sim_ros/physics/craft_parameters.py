@@ -52,6 +52,15 @@ from dataclasses import dataclass, fields, replace
 from functools import lru_cache
 
 
+class HeavePitchAddedMass(enum.Enum):
+    """Which heave and pitch added mass (and, with it, linear heave and pitch damping and pitch speed
+    terms) the plant uses."""
+    EQ48 = 'eq48'                  # eq. 48 with rho in kg/L (Z_wdot 2.97 kg, M_qdot 3.09 kg m^2), the
+    #                                linear damping estimates 1500 N s/m, 300 N m s/rad; no speed terms (default)
+    STRIP_THEORY = 'strip_theory'  # added_mass.py's Z_wdot 1025.3 kg, M_qdot 528.0 kg m^2; radiation.py's B33,
+    #                                B55 at the natural frequencies; dry-transom term and planing pitch stiffness
+
+
 class RollRestoring(enum.Enum):
     """The roll restoring moment of the plant."""
     HULL = 'hull'        # K = m g GZ(phi) of the PWC hull (righting.py, hydrostatics.py)
@@ -82,6 +91,26 @@ class CraftParameters:
     #                                      over Lewis sections in rho 1025 kg/m^3 (added_mass.pwc_added_mass()).
     #                                      Heave, pitch: still eq. 48 with rho in kg/L (added_mass_eq48), see docstring
     rho_added_mass: float = 1.0025       # [kg/L taken numerically] the thesis's density in eq. 48, for added_mass_eq48 only
+    # --- heave and pitch in SI (an option; docs/plant.md, "SI heave and pitch as an option") -------------------
+    heave_pitch_added_mass: HeavePitchAddedMass = HeavePitchAddedMass.EQ48   # EQ48 (default): the entries 2 and 4
+    #                                      of added_mass_diagonal, heave/pitch_damping_linear, no speed terms;
+    #                                      STRIP_THEORY: the five constants below replace them / are added
+    strip_heave_pitch_added_mass: tuple = (1025.289224886696, 527.9899897879247)   # (Z_wdot [kg], M_qdot
+    #                                      [kg m^2]): strip theory over the Lewis sections in rho 1025 kg/m^3,
+    #                                      infinite frequency (added_mass.pwc_added_mass(); test_heave_pitch_si checks)
+    strip_heave_pitch_damping: tuple = (3655.5875118618073, 2292.6028783848114)   # (B33 [N s/m], B55 [N m s/rad]):
+    #                                      zero-speed strip theory, Frank close-fit, at the natural frequencies 6.58
+    #                                      and 4.23 rad/s (radiation.natural_mode with the plant's stiffnesses;
+    #                                      test_heave_pitch_si checks); replace the linear estimates 1500 and 300
+    transom_added_mass: float = 462.3978908999885   # a33(x_T) [kg/m]: added_mass.py's Lewis heave coefficient of
+    #                                      the aftmost station (half-beam 0.581 m, draught 0.232 m, area 0.135 m^2)
+    transom_position: float = -1.3027777777777776   # x_T [m] from G, forward +: the aftmost station of
+    #                                      hull_sections (LCG 1.303 m forward of the transom, hydrostatics.py)
+    planing_pitch_stiffness: float = 1231.6731618665458   # k_pl [N m/rad per (m/s)^2 = kg]: K_pl = k_pl (U^2 - U_0^2) for
+    #                                      U > U_0; least squares over 5-8 m/s of Savitsky's (1964) quasi-static trim
+    #                                      stiffness -m g d l_p / d tau at fixed load (planing.savitsky_trim_stiffness)
+    planing_onset_speed: float = 0.6 * math.sqrt(9.81 * 1.5)  # U_0 [m/s] = 0.6 sqrt(g b), b = 1.5 m chine beam: C_v = 0.6, the lower
+    #                                      bound of Savitsky's lift equation's range (Savitsky 1964, 0.60 <= C_v <= 13)
     # --- restoring eq. 38 / 65-66 ------------------------------------------------------
     gm_transverse: float = 0.625         # GM_T [m], eq. 43/65
     gm_longitudinal: float = 3.47        # GM_L [m], eq. 44/66
@@ -176,10 +205,42 @@ class CraftParameters:
         return (ixx, iyy, iyy)
 
     @property
+    def strip_theory_heave_pitch(self) -> bool:
+        """True with ``heave_pitch_added_mass`` = STRIP_THEORY (also takes 'strip_theory' / 'eq48')."""
+        return HeavePitchAddedMass(self.heave_pitch_added_mass) is HeavePitchAddedMass.STRIP_THEORY
+
+    @property
     def added_mass(self) -> tuple:
         """Diagonal of M_A the plant uses (positive numbers, = -X_udot, -Y_vdot, ...), SI units:
-        ``added_mass_diagonal`` (strip theory, added_mass.py)."""
-        return tuple(float(x) for x in self.added_mass_diagonal)
+        ``added_mass_diagonal`` (strip theory, added_mass.py), with Z_wdot and M_qdot from
+        ``strip_heave_pitch_added_mass`` when ``heave_pitch_added_mass`` is STRIP_THEORY."""
+        m_a = [float(x) for x in self.added_mass_diagonal]
+        if self.strip_theory_heave_pitch:
+            m_a[2], m_a[4] = (float(x) for x in self.strip_heave_pitch_added_mass)
+        return tuple(m_a)
+
+    @property
+    def heave_damping(self) -> float:
+        """Linear heave damping the plant uses [N s/m]: ``heave_damping_linear`` (EQ48) or B33 (STRIP_THEORY)."""
+        if self.strip_theory_heave_pitch:
+            return float(self.strip_heave_pitch_damping[0])
+        return self.heave_damping_linear
+
+    @property
+    def pitch_damping(self) -> float:
+        """Linear pitch damping the plant uses [N m s/rad]: ``pitch_damping_linear`` (EQ48) or B55 (STRIP_THEORY)."""
+        if self.strip_theory_heave_pitch:
+            return float(self.strip_heave_pitch_damping[1])
+        return self.pitch_damping_linear
+
+    @property
+    def pitch_speed_terms(self):
+        """(a33(x_T) [kg/m], x_T [m], k_pl [kg], U_0 [m/s]) of the dry-transom term and the planing pitch
+        stiffness (plant_model._derivative, waves.long_wave_loads), or None (EQ48: no speed terms)."""
+        if not self.strip_theory_heave_pitch:
+            return None
+        return (float(self.transom_added_mass), float(self.transom_position),
+                float(self.planing_pitch_stiffness), float(self.planing_onset_speed))
 
     @property
     def wave_added_mass(self) -> tuple:

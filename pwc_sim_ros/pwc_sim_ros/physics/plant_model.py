@@ -74,9 +74,9 @@ class _Constants:
         self.d_u = c.surge_drag_coefficient
         self.du1 = c.surge_damping_linear
         self.dv1, self.dv2 = c.sway_damping_linear, c.sway_damping_quadratic
-        self.dw1, self.dw2 = c.heave_damping_linear, c.heave_damping_quadratic
+        self.dw1, self.dw2 = c.heave_damping, c.heave_damping_quadratic
         self.dp1, self.dp2 = c.roll_damping_linear, c.roll_damping_quadratic
-        self.dq1, self.dq2 = c.pitch_damping_linear, c.pitch_damping_quadratic
+        self.dq1, self.dq2 = c.pitch_damping, c.pitch_damping_quadratic
         self.dr0, self.drU, self.dr2 = c.yaw_damping_linear, c.yaw_damping_per_speed, c.yaw_damping_quadratic
         self.kz, self.ktheta = c.heave_stiffness, c.pitch_stiffness
         curve = c.righting_curve()
@@ -86,6 +86,11 @@ class _Constants:
         self.a_cf = 0.5 * c.length                      # half-length of the lateral plane [m]
         self.z_h, self.z_j = c.lateral_force_depth, c.jet_side_force_depth   # heel in turns [m below G]
         self.k_cf = c.crossflow_coefficient             # 1/2 rho T C_d [kg/m^2]
+        terms = c.pitch_speed_terms                      # STRIP_THEORY only (craft_parameters)
+        self.speed_terms = terms is not None
+        if terms is not None:
+            self.a33_t, self.x_t, self.k_pl, u0 = terms  # [kg/m], [m], [kg], [m/s]
+            self.u0_sq = u0 * u0
 
 
 def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
@@ -127,6 +132,14 @@ def _derivative(xp, k: _Constants, x, jet_gain, v2, cos_s, sin_s, tau, vn, ve):
            - (k.dq1 + k.dq2 * abs(q)) * q - k.ktheta * theta)
     f_r = (k.l_psi * ts + tau[5] - k.yaw_pq * p * q
            - (k.dr0 + k.drU * xp.sqrt(ur * ur + vr * vr) + k.dr2 * abs(r)) * r - k.k_cf * i_n)
+    if k.speed_terms:
+        # dry transom (slender body, Faltinsen 2005 sec. 9.2): -U a33(x_T) V_T in heave, x_T times it in pitch,
+        # V_T = w_r - x_T q the transom's normal velocity; planing pitch stiffness -k_pl (U^2 - U_0^2) theta
+        # above U_0 (Savitsky 1964); U = max(u_r, 0) (docs/plant.md, "SI heave and pitch as an option")
+        ut = xp.maximum(ur, 0.0)
+        f_t = k.a33_t * ut * (wr - k.x_t * q)
+        f_w = f_w - f_t
+        f_q = f_q + k.x_t * f_t - k.k_pl * xp.maximum(ut * ut - k.u0_sq, 0.0) * theta
     inv = k.inv
     du, dv, dw = f_u * inv[0], f_v * inv[1], f_w * inv[2]
     if vn is not None:                                        # nu_c_dot = -w x v_c

@@ -108,10 +108,11 @@ class SimulatedCraft:
             self.waves = IrregularWaves(1, values['waves.height'], values['waves.period'], beta_ned,
                                         spreading_s=s if s > 0 else None, seed=values['waves.seed'],
                                         linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear,
-                                                        craft.heave_damping_linear),
+                                                        craft.heave_damping),
                                         lateral_force_depth=craft.lateral_force_depth,
                                         added_mass=craft.wave_added_mass,
-                                        pitch_damping=craft.pitch_damping_linear)
+                                        pitch_damping=craft.pitch_damping,
+                                        speed_terms=craft.pitch_speed_terms)
         # waves.start_time: the waves join the plant's disturbances at that plant time.
         self.waves_start_time = float(values.get('waves.start_time', 0.0))
         self._waves_pending = self.waves is not None and self.waves_start_time > 0.0

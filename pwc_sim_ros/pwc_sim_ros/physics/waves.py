@@ -336,7 +336,8 @@ def sample_spreading(rng: np.random.Generator, size: int, s: float | None) -> np
 
 def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_stiffness,
                     pitch_stiffness, horizontal_gain, linear_damping, lateral_force_depth=0.0,
-                    added_mass=(0.0, 0.0, 0.0, 0.0), pitch_damping=0.0, craft_velocity=None) -> np.ndarray:
+                    added_mass=(0.0, 0.0, 0.0, 0.0), pitch_damping=0.0, craft_velocity=None,
+                    speed_terms=None) -> np.ndarray:
     """Body-frame generalised force (n, 6) of an irregular sea on a short craft [N, N m].
 
     a, kx, ky, arg: (n, K) hull-averaged amplitudes [m], wave-number components along
@@ -394,6 +395,21 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     heading (strip theory's heave terms times x, integrated: B55 and M_qdot act on the
     relative pitch as B33 and Z_wdot on the relative heave). ``pitch_damping``: the plant's
     linear pitch damping [N m s/rad], scalar or (n,).
+
+    ``speed_terms`` (a33(x_T) [kg/m], x_T [m], k_pl [kg], U_0 [m/s]), scalars or (n,) each, or None:
+    the plant's pitch speed terms of CraftParameters.pitch_speed_terms (heave_pitch_added_mass =
+    STRIP_THEORY; ``craft_velocity`` is then required), on the motion relative to the water as the
+    damping above. The dry-transom force -U a33(x_T) V_T acts on the transom's normal velocity relative
+    to the water, V_T - (v_z - x_T dtheta_w/dt) (v_z the body-z orbital velocity above, dtheta_w/dt the
+    slope's rate along the path), so the sea supplies U a33(x_T) (v_z - x_T dtheta_w/dt) in heave and x_T
+    times it in pitch; the planing pitch stiffness -K_pl(U) theta acts on the trim relative to the wave
+    slope, theta - dzeta/dx_l, as m g GM_L does, so the sea supplies + K_pl(U) dzeta/dx_l, K_pl(U) =
+    k_pl max(U^2 - U_0^2, 0), U = max(u, 0). With them, C_A's speed terms in heave and pitch (eq. 51 as
+    the plant has it: the Munk moment -(X_udot - Z_wdot) u w and the heave force X_udot u q) act on the
+    relative heave velocity and pitch rate too, so the sea supplies (X_udot - Z_wdot) u v_z in pitch and
+    -X_udot u dtheta_w/dt in heave: a craft riding a long wave (w = v_z, q = dtheta_w/dt) meets no Munk
+    moment (docs/plant.md, "SI heave and pitch as an option"). With EQ48 (speed_terms None) these stay on
+    the absolute velocity, as on main (X_udot - Z_wdot = 15.5 kg there).
     """
     c, s = np.cos(arg), np.sin(arg)
     zeta = np.sum(a * c, axis=1)
@@ -430,6 +446,15 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     tau[:, 3] = -roll_stiffness * slope_y - np.asarray(lateral_force_depth, dtype=float) * d[:, 1] * vy
     tau[:, 4] = (pitch_stiffness * slope_x + np.asarray(pitch_damping, dtype=float) * slope_x_rate
                  + m_a[:, 3] * slope_x_accel)
+    if speed_terms is not None:
+        a33_t, x_t, k_pl, u0 = (np.asarray(v, dtype=float) for v in speed_terms)
+        ut = np.maximum(np.asarray(craft_velocity, dtype=float)[:, 0], 0.0)
+        u_b = np.asarray(craft_velocity, dtype=float)[:, 0]
+        f_t = a33_t * ut * (vz - x_t * slope_x_rate)
+        # C_A's u-w (Munk) and u-q terms on the relative heave velocity and pitch rate
+        tau[:, 2] += f_t - m_a[:, 0] * u_b * slope_x_rate
+        tau[:, 4] += (-x_t * f_t + k_pl * np.maximum(ut * ut - u0 * u0, 0.0) * slope_x
+                      + (m_a[:, 0] - m_a[:, 2]) * u_b * vz)
     return tau
 
 
@@ -478,7 +503,9 @@ class IrregularWaves(_WaveBase):
     and the pitch damping act on the motion relative to the water as well
     (``long_wave_loads``: the long-wave diffraction terms); ``added_mass``
     (X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]) and ``pitch_damping``
-    [N m s/rad] default to CraftParameters'. No second-order drift force.
+    [N m s/rad] default to CraftParameters'; so do ``speed_terms`` (the dry-transom and planing
+    terms of the STRIP_THEORY option, None with the default EQ48; pass None or a tuple to override).
+    No second-order drift force.
 
     Phase and hits: r is the phase of the peak component at the craft, so r = 0
     when one of its crests passes the CG; r runs forward in time whatever the
@@ -495,7 +522,7 @@ class IrregularWaves(_WaveBase):
                  beam: float = CRAFT_BEAM, gm_t: float = GM_T, gm_l: float = GM_L,
                  horizontal_coefficient: float = 1.0, hull_averaging: bool = True,
                  linear_damping=None, lateral_force_depth: float | None = None,
-                 added_mass=None, pitch_damping: float | None = None):
+                 added_mass=None, pitch_damping: float | None = None, speed_terms=False):
         super().__init__(n, height, peak_period, direction)
         if peak_period <= 0.0:
             raise ValueError('peak period must be positive')
@@ -514,7 +541,7 @@ class IrregularWaves(_WaveBase):
         self.hull_averaging = bool(hull_averaging)
         if linear_damping is None:
             c = CraftParameters()
-            linear_damping = (c.surge_damping_linear, c.sway_damping_linear, c.heave_damping_linear)
+            linear_damping = (c.surge_damping_linear, c.sway_damping_linear, c.heave_damping)
         self.linear_damping = np.array(linear_damping, dtype=float)      # (3,) [N s/m]
         if lateral_force_depth is None:
             lateral_force_depth = CraftParameters().lateral_force_depth
@@ -523,8 +550,12 @@ class IrregularWaves(_WaveBase):
             added_mass = CraftParameters().wave_added_mass
         self.added_mass = np.array(added_mass, dtype=float)              # X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]
         if pitch_damping is None:
-            pitch_damping = CraftParameters().pitch_damping_linear
+            pitch_damping = CraftParameters().pitch_damping
         self.pitch_damping = float(pitch_damping)                        # [N m s/rad]
+        if speed_terms is False:
+            speed_terms = CraftParameters().pitch_speed_terms
+        self.speed_terms = None if speed_terms is None else tuple(float(v) for v in speed_terms)
+        #                  (a33(x_T) [kg/m], x_T [m], k_pl [kg], U_0 [m/s]) or None (long_wave_loads)
 
         rng = np.random.default_rng(seed)
         k_n = int(n_components)
@@ -587,7 +618,7 @@ def irregular_sea_update(w, t: float, eta: np.ndarray, nu: np.ndarray) -> np.nda
                  * np.sinc(ky * (w.beam / (2.0 * math.pi))))
     tau = long_wave_loads(a, kx, ky, w.omega, arg, eta[:, 3], eta[:, 4], w.heave_stiffness, w.roll_stiffness,
                           w.pitch_stiffness, w.horizontal_gain, w.linear_damping, w.lateral_force_depth,
-                          w.added_mass, w.pitch_damping, nu[:, :2])
+                          w.added_mass, w.pitch_damping, nu[:, :2], w.speed_terms)
 
     # encounter phase of the peak component, and hits (crest passing the CG)
     gamma = wrap_angle(w.direction - psi)
