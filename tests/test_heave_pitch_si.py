@@ -145,3 +145,30 @@ def test_tables_4_and_5_hold_with_strip_theory():
     assert fit.steady_state == pytest.approx(6.0, rel=0.05) and fit.time_constant == pytest.approx(1.70, rel=0.20)
     k, t = identify_nomoto(STRIP, 6.0, math.radians(15.0), both_signs=True)
     assert k == pytest.approx(2.4, rel=0.10) and t == pytest.approx(0.4, rel=0.25)
+
+
+def test_monte_carlo_batch_sea_carries_the_speed_terms_craft_by_craft():
+    """BatchIrregularWaves stacks the option's speed terms: its loads are the one-craft seas' row by row,
+    and they differ from the same seas without the terms (so the terms are really applied)."""
+    import numpy as np
+    from pwc_sim_ros.evaluation import monte_carlo as mc
+    from pwc_sim_ros.physics.waves import IrregularWaves
+
+    def sea(i, terms):
+        return IrregularWaves(1, 2.0, 5.0 + i, 0.4 * i, seed=i, added_mass=STRIP.wave_added_mass,
+                              speed_terms=terms)
+    n = 3
+    singles = [sea(i, STRIP.pitch_speed_terms) for i in range(n)]
+    batch = mc.BatchIrregularWaves([sea(i, STRIP.pitch_speed_terms) for i in range(n)])
+    plain = mc.BatchIrregularWaves([sea(i, None) for i in range(n)])
+    rng = np.random.default_rng(1)
+    for k in range(50):
+        t = 0.1 * k
+        eta = np.column_stack([6.0 * t + rng.normal(0, 5, n), rng.normal(0, 5, n), np.zeros(n),
+                               rng.normal(0, 0.1, n), rng.normal(0, 0.1, n), np.full(n, 0.3)])
+        nu = np.column_stack([np.full(n, 6.0), rng.normal(0, 0.2, n), np.zeros((n, 4))])
+        tau = np.vstack([w.update(t, eta[i:i + 1], nu[i:i + 1]) for i, w in enumerate(singles)])
+        np.testing.assert_allclose(batch.update(t, eta, nu), tau, atol=1e-9)
+        assert np.max(np.abs(plain.update(t, eta, nu)[:, 4] - tau[:, 4])) > 1.0       # N m
+    with pytest.raises(ValueError):
+        mc.BatchIrregularWaves([sea(0, STRIP.pitch_speed_terms), sea(1, None)])

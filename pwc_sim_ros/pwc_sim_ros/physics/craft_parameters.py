@@ -16,6 +16,10 @@ Deviations from the thesis (see docs/plant.md and docs/deviations.md, '## Plant 
   the plant no speed-dependent pitch damping to meet it: in Hs 2 m, Tp 5 s the craft pitched to
   42 deg, its jet was out of the water 26 % of the time and it made 2.6 m/s (docs/plant.md).
   ``added_mass_eq48`` keeps the thesis's numbers for comparison.
+  ``heave_pitch_added_mass = HeavePitchAddedMass.STRIP_THEORY`` (an option, default EQ48) gives SI heave and
+  pitch: strip theory's Z_wdot and M_qdot, radiation.py's B33 and B55, slender-body theory's dry-transom term
+  (Faltinsen 2005 sec. 9.2) and a planing pitch stiffness from Savitsky 1964 (planing.py), the last two on the
+  motion relative to the water in waves (docs/plant.md, "SI heave and pitch as an option").
 * Jet steering by the jet's momentum (jet_thrust.py): the nozzle deflects the whole momentum
   flux m_dot v_2, so the side force is m_dot v_2 sin s, while the axial force is
   m_dot (v_2 cos s - u_r) (the inlet's momentum drag m_dot u_r is not deflected).  The thesis

@@ -81,9 +81,9 @@ def damping_force(nu_r, craft: CraftParameters) -> np.ndarray:
     out = np.empty_like(nu_r)
     out[:, 0] = c.surge_drag_coefficient * u * np.abs(u) / (1.0 + np.abs(u)) + c.surge_damping_linear * u
     out[:, 1] = (c.sway_damping_linear + c.sway_damping_quadratic * np.abs(v)) * v
-    out[:, 2] = (c.heave_damping_linear + c.heave_damping_quadratic * np.abs(w)) * w
+    out[:, 2] = (c.heave_damping + c.heave_damping_quadratic * np.abs(w)) * w
     out[:, 3] = (c.roll_damping_linear + c.roll_damping_quadratic * np.abs(p)) * p
-    out[:, 4] = (c.pitch_damping_linear + c.pitch_damping_quadratic * np.abs(q)) * q
+    out[:, 4] = (c.pitch_damping + c.pitch_damping_quadratic * np.abs(q)) * q
     out[:, 5] = (c.yaw_damping_linear + c.yaw_damping_per_speed * np.hypot(u, v)
                  + c.yaw_damping_quadratic * np.abs(r)) * r - crossflow_moment(v, r, c)
     out[:, 1] -= crossflow_sway_force(v, r, c)
