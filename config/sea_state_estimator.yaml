@@ -54,4 +54,5 @@
       hold_time: 10.0  # [s]
       max_specific_force: 156.9  # [m/s^2]
       max_angular_rate: 7.85  # [rad/s]
+      max_tilt: 0.7854  # [rad]
       g: 9.81  # [m/s^2]

@@ -223,6 +223,59 @@ def test_bad_input_is_counted_and_never_corrupts_the_estimate_then_goes_stale():
     assert est.data_span() == 0.0
 
 
+def broach(record, t0, duration=3.0, roll_deg=65.0, heave_acc=4.0):
+    """The record with a broach from t0: the craft heels to roll_deg and back (a half sine) for
+    ``duration`` s, while its vertical acceleration swings by heave_acc [m/s^2] (one slow cycle),
+    nothing the sea does: the samples are rotated by the heel, so gravity comes out exact and only
+    the event's own acceleration is wrong for a buoy."""
+    out = []
+    for t, q, w, f in record:
+        if not t0 <= t < t0 + duration:
+            out.append((t, q, w, f))
+            continue
+        x = (t - t0) / duration
+        roll = math.radians(roll_deg) * math.sin(math.pi * x)
+        f_map = np.array([0.0, 0.0, G + heave_acc * math.sin(2.0 * math.pi * x)])
+        c, s_ = math.cos(roll), math.sin(roll)
+        r = np.array([[1.0, 0.0, 0.0], [0.0, c, -s_], [0.0, s_, c]])     # body -> map, heading 0
+        out.append((t, quaternion_from_euler(roll, 0.0, 0.0), w, tuple(r.T @ f_map)))
+    return out
+
+
+def test_a_broach_is_counted_off_the_surface_and_never_becomes_a_sea():
+    """A craft heeled past max_tilt is no wave buoy: its samples are rejected (imu_off_surface),
+    the window restarts, the estimate before the event is held, and after min_window of samples on
+    the surface again the sea is read as before. With the gate opened (max_tilt 80 deg) the same
+    broach is integrated into the heave at a 20 s period."""
+    comp = jonswap_components(1.2, 6.5, math.pi)
+    clean = surface_record(comp, 5.0, 0.0, duration=200.0)
+    t_event = 100.0
+    rec = broach(clean, t_event)
+    est = SeaStateEstimator(PARAMS)
+    held = []
+    for t, q, w, f in rec:
+        est.add_imu(t, q, w, f)
+        est.add_odom(t, 5.0, 0.0, 0.0)
+        if est.due(t):
+            est.update(t)
+        if t_event < t < t_event + PARAMS.min_window:
+            e = est.current(t)
+            held.append(None if e is None else e.wave_height)
+    assert est.rejected['imu_off_surface'] > 0.4 * 3.0 * RATE    # heeled past 45 deg for half the event
+    before = held[0]
+    assert before == pytest.approx(1.2, rel=0.15)
+    assert all(h == before for h in held)                   # held through the event, not re-read
+    e = est.current(rec[-1][0])
+    assert e.wave_height == pytest.approx(1.2, rel=0.15)
+    assert e.wave_period == pytest.approx(6.5, rel=0.10)
+    # the same record with the gate opened: the broach is read as sea
+    open_gate = SeaEstimatorParams(heave_natural_frequency=100.0, heave_damping_ratio=0.0,
+                                   attitude_correction=False, max_tilt=math.radians(80.0))
+    est2, t2 = run(rec[:int((t_event + 20.0) * RATE)], 5.0, 0.0, open_gate)
+    assert est2.rejected['imu_off_surface'] == 0
+    assert est2.current(t2).wave_height > 1.5 * 1.2
+
+
 def pulse_record(onsets, step, pulse_length, duration, noise=2.75e-3, seed=0):
     """(t, quaternion, gyro, specific force) of a level craft hit by force pulses: a_up steps by
     ``step`` [m/s^2] at each onset for ``pulse_length`` s and the heave rings after it (the plant's

@@ -457,6 +457,9 @@ _ESTIMATOR_ROWS: Dict[str, _Row] = {
                            1000.0),
     'max_angular_rate': (None, 'IMU sample out of range above this (Ellipse2 range 450 deg/s)', 'rad/s', 0.5,
                          50.0),
+    'max_tilt': (None, 'up axis further than this from the vertical: not riding the surface (capsize, broach, '
+                 'airborne); sample rejected as imu_off_surface and the window restarted (steepest wave slope '
+                 '30 deg, the hull\'s GZ peaks at 32 deg)', 'rad', 0.35, 1.4),
     'g': (None, 'gravity', 'm/s^2', 9.7, 9.9),
 }
 SEA_STATE_ESTIMATOR_PARAMS: Tuple[ParamSpec, ...] = datum_specs() + (

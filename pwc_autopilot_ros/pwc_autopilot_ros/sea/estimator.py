@@ -110,7 +110,9 @@ Nothing is published that the data cannot support: no estimate before ``min_wind
 valid samples, no period / direction in seas below ``calm_height``, no phase unless as above,
 and nothing after the input stops for ``hold_time`` (stale). Bad input is counted under its
 reason (``rejected`` counters) and never enters the buffers; a gap longer than ``max_gap``
-restarts the analysis window.
+restarts the analysis window, and so does a sample tilted beyond ``max_tilt`` (``imu_off_surface``:
+a craft capsizing, broaching or airborne is no wave buoy, and one such event in the window would
+be integrated into metres of spurious heave at a 20 s period).
 """
 from __future__ import annotations
 
@@ -208,6 +210,11 @@ class SeaEstimatorParams:
     hold_time: float = 10.0              # hold_time: estimate held this long after the input stops, then stale [s]
     max_specific_force: float = 156.9    # max_specific_force: out-of-range IMU sample above this [m/s^2] (16 g)
     max_angular_rate: float = 7.85       # max_angular_rate: out-of-range IMU sample above this [rad/s] (450 deg/s)
+    max_tilt: float = 0.7854             # max_tilt: up axis further than this from the vertical: the craft is not
+    #                                      riding the surface (capsizing, broaching, airborne); the sample is rejected
+    #                                      and the window restarted [rad] (45 deg: the steepest wave's slope is 30 deg,
+    #                                      Stokes' 120 deg limiting crest; the hull's GZ peaks at 32 deg,
+    #                                      python -m pwc_sim_ros.hydrostatics), [0.35, 1.4]
     g: float = GRAVITY                   # g: gravity [m/s^2]
 
 
@@ -412,7 +419,7 @@ class SeaStateEstimator:
     """The estimator's state: sample buffers, counters, the last estimate. See the module docstring."""
 
     REASONS = ('imu_nonfinite', 'imu_out_of_range', 'imu_bad_orientation', 'imu_stamp_backwards',
-               'imu_gap', 'odom_nonfinite', 'odom_stamp_backwards')
+               'imu_gap', 'imu_off_surface', 'odom_nonfinite', 'odom_stamp_backwards')
 
     def __init__(self, params: SeaEstimatorParams = SeaEstimatorParams()):
         _signal()                   # import scipy.signal now (node start-up), not at the first analysis
@@ -422,7 +429,8 @@ class SeaStateEstimator:
         self._odom = deque()        # (t, v_east, v_north, yaw, east, north): position integrated from the velocity
         self._pos = (0.0, 0.0)      # (east, north) [m] of the last odom sample, dead-reckoned (trapezoid)
         self._wave_warp = None      # (k / omega_0, beta ENU, Doppler candidates) of the last published pulse sea
-        self._last_imu_t: Optional[float] = None
+        self._last_imu_t: Optional[float] = None    # the last accepted IMU sample (stale, phase age)
+        self._last_imu_stamp: Optional[float] = None  # the last in-order sample, accepted or off the surface (gaps)
         self._last_odom_t: Optional[float] = None
         self._next_update = -math.inf
         self.estimate: Optional[SeaEstimate] = None
@@ -446,26 +454,29 @@ class SeaStateEstimator:
         nq = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
         if abs(nq - 1.0) > 0.05:
             return self._reject('imu_bad_orientation')
-        if self._last_imu_t is not None and t <= self._last_imu_t:
+        if self._last_imu_stamp is not None and t <= self._last_imu_stamp:
             return self._reject('imu_stamp_backwards')
-        if self._last_imu_t is not None and t - self._last_imu_t > p.max_gap:
+        if self._last_imu_stamp is not None and t - self._last_imu_stamp > p.max_gap:
             self._reject('imu_gap')
-            self._imu.clear()
-            self._phase_model = None
-            self._wave_warp = None
-        self._last_imu_t = t
+            self._restart()
+        self._last_imu_stamp = t
         qx, qy, qz, qw = qx / nq, qy / nq, qz / nq, qw / nq
         # rows of R (body -> map): third column is the body z axis in map, third row maps to up
+        r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+        if r22 < math.cos(p.max_tilt):
+            # not riding the surface: its heave and slopes are not the sea's, and the window's double
+            # integration cannot bridge the event, so the analysis starts again after it (the estimate
+            # before it is held, and declared stale if the craft does not come back within hold_time)
+            self._restart()
+            return self._reject('imu_off_surface')
+        self._last_imu_t = t
         r20 = 2.0 * (qx * qz - qw * qy)
         r21 = 2.0 * (qy * qz + qw * qx)
-        r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
         fx, fy, fz = specific_force
         a_up = r20 * fx + r21 * fy + r22 * fz - p.g
         n_e = 2.0 * (qx * qz + qw * qy)          # R[0, 2]
         n_n = 2.0 * (qy * qz - qw * qx)          # R[1, 2]
         n_u = r22
-        if n_u < 0.2:                            # beyond ~78 deg of tilt: no surface slope
-            return self._reject('imu_out_of_range')
         self._imu.append((t, a_up, -n_e / n_u, -n_n / n_u, float(angular_velocity[0]),
                           float(angular_velocity[1])))
         while self._imu and self._imu[0][0] < t - p.window:
@@ -488,6 +499,12 @@ class SeaStateEstimator:
         while self._odom and self._odom[0][0] < t - self.params.window:
             self._odom.popleft()
         return None
+
+    def _restart(self) -> None:
+        """Drop the analysis window and the trackers (after a gap or off the surface)."""
+        self._imu.clear()
+        self._phase_model = None
+        self._wave_warp = None
 
     def _reject(self, reason: str) -> str:
         self.rejected[reason] += 1

@@ -1,7 +1,7 @@
 """The sea-state estimator on a perfect buoy: the plant's sea, no craft dynamics, over many seeds.
 
     python -m pwc_sim_ros.evaluation.sea_buoy_survey [--cases 2:9 2:6.5 1.2:4] [--headings beam head]
-        [--seeds 1 40] [--speed 5] [--duration 120]
+        [--seeds 1 40] [--speed 5] [--duration 120] [--craft N]
 
 A point moves at ``speed`` East on a straight through the plant's irregular sea
 (physics.waves.IrregularWaves: JONSWAP gamma 3.3, cos-2s spreading s = 10, 80 components, the
@@ -34,7 +34,7 @@ import numpy as np
 from pwc_msgs_py.frames import enu_yaw_to_ned_yaw, quaternion_from_euler, wrap_angle
 
 from pwc_autopilot_ros.sea.estimator import SeaEstimatorParams, SeaStateEstimator
-from pwc_sim_ros.evaluation.sea_estimator_batch import HEADINGS
+from pwc_sim_ros.evaluation.sea_estimator_batch import HEADINGS, run_case
 from pwc_sim_ros.physics.imu import ImuParameters
 from pwc_sim_ros.physics.waves import IrregularWaves
 
@@ -105,6 +105,25 @@ def survey(height: float, period: float, gamma_deg: float, seeds, speed: float =
             'dir_within_20deg': sum(1 for v in de if abs(v) <= 20.0), 'rows': rows}
 
 
+def craft_vs_buoy(height: float, period: float, gamma_deg: float, seeds, speed: float = 5.0,
+                  duration: float = 120.0) -> dict:
+    """The craft in the plant (run_case, course East as buoy_run's track) against the perfect buoy
+    on the same seeds: mean and standard deviation of Hs_craft / Hs_buoy - 1, Tp_craft / Tp_buoy - 1
+    and the direction difference [deg], over the seeds where both estimated all three."""
+    hs, tp, de = [], [], []
+    for s in seeds:
+        b = buoy_run(height, period, gamma_deg, s, speed, duration)
+        c = run_case('irregular', height, period, gamma_deg, duration=duration, speed=speed, seed=s)
+        keys = ('wave_height', 'wave_period', 'wave_direction')
+        if any(b.get(k) is None or c.get(k) is None for k in keys):
+            continue
+        hs.append(c['wave_height'] / b['wave_height'] - 1.0)
+        tp.append(c['wave_period'] / b['wave_period'] - 1.0)
+        de.append(math.degrees(wrap_angle(c['wave_direction'] - b['wave_direction'])))
+    return {'seeds': len(list(seeds)), 'compared': len(hs), 'hs_ratio': _stats(hs), 'tp_ratio': _stats(tp),
+            'dir_diff_deg': _stats(de)}
+
+
 def _pm(s, scale=100.0, spec='+.1f') -> str:
     return '—' if s is None else f'{format(scale * s[0], spec)} ± {scale * s[1]:.1f}'
 
@@ -118,6 +137,8 @@ def main(argv=None) -> int:
                     help='seeds FIRST .. END - 1')
     ap.add_argument('--speed', type=float, default=5.0)
     ap.add_argument('--duration', type=float, default=120.0)
+    ap.add_argument('--craft', type=int, default=0, metavar='N',
+                    help='also the craft in the plant on the first N seeds, against the buoy')
     a = ap.parse_args(argv)
     print('| heading | Hs [m] | Tp [s] | seeds | Hs err [%] | Hs at CG err [%] | err vs CG [%] | T_e [s] | '
           'Tp err [%] | dir err [deg] | Hs / Tp / dir within |')
@@ -130,6 +151,17 @@ def main(argv=None) -> int:
                   f'{_pm(r["hs_err_cg"])} | {_pm(r["encounter_period"], 1.0, ".2f")} | {_pm(r["tp_err"])} | '
                   f'{_pm(r["dir_err_deg"], 1.0)} | {r["hs_within_15pct"]} / {r["tp_within_10pct"]} / '
                   f'{r["dir_within_20deg"]} |', flush=True)
+    if a.craft > 0:
+        seeds = range(a.seeds[0], a.seeds[0] + a.craft)
+        print('\n| heading | Hs [m] | Tp [s] | seeds compared | craft / buoy Hs [%] | craft / buoy Tp [%] | '
+              'craft - buoy direction [deg] |')
+        print('|---|---|---|---|---|---|---|')
+        for name in a.headings:
+            for c in a.cases:
+                hs, tp = (float(x) for x in c.split(':'))
+                r = craft_vs_buoy(hs, tp, HEADINGS[name], seeds, a.speed, a.duration)
+                print(f'| {name} | {hs:.1f} | {tp:.1f} | {r["compared"]} of {r["seeds"]} | {_pm(r["hs_ratio"])} | '
+                      f'{_pm(r["tp_ratio"])} | {_pm(r["dir_diff_deg"], 1.0)} |', flush=True)
     return 0
 
 

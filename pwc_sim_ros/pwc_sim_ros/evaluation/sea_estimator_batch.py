@@ -15,7 +15,10 @@ gamma = beta - psi): head 180, bow 135, beam 90, quartering 45, following 0 deg.
 ``Hs at CG`` is 4 sigma of the simulated surface elevation at the craft's CG over the
 estimator's window: what a perfect buoy riding with the craft would have measured (over 100 s
 the sea met is itself a sample; a following sea met at a long encounter period is a small one).
-Prints a markdown table and one JSON summary line; writes OUT/table.md and OUT/results.json.
+``capsized at`` is when the plant's capsize latch tripped, if it did: the craft is then no longer
+on the straight the case describes (the controllers here only hold the course and the speed; the
+rough-sea modes are not in this loop). Prints a markdown table and one JSON summary line; writes
+OUT/table.md and OUT/results.json.
 
 ``--pulse``: the plant's pulse sea (waves.model pulse, its default slope scaling) instead; each
 row is the published phase at every true hit's start (``phase_errors``: 0 is on time), the
@@ -76,6 +79,7 @@ def run_case(model: str, height: float, period: float, gamma_deg: float, duratio
     phase_at_hits = []
     was_hit = False
     elevation = []                      # (t, surface elevation at the CG): the buoy-equivalent truth
+    capsized_at = None                  # [s] when the plant's capsize latch tripped (the run is then no straight)
     steps = int(round(duration / dt))
     for k in range(steps + 1):
         now = k * dt
@@ -97,13 +101,15 @@ def run_case(model: str, height: float, period: float, gamma_deg: float, duratio
         if k == steps:
             break
         craft.step(thr, steer_topic_to_model(st))
+        if capsized_at is None and bool(craft.plant.capsized[0]):
+            capsized_at = craft.time
         hit = craft.wave_hit
         if record_phase and hit and not was_hit:
             phase_at_hits.append((craft.time, est.phase(craft.time)))
         was_hit = hit
     e = est.current(duration)
     out = {'model': model, 'hs_true': height, 'tp_true': period, 'gamma_deg': gamma_deg,
-           'direction_true': beta, 'speed': speed, 'seed': seed}
+           'direction_true': beta, 'speed': speed, 'seed': seed, 'capsized_at': capsized_at}
     if e is not None:
         out.update({k: getattr(e, k) for k in ('wave_height', 'wave_height_sigma', 'wave_period',
                                                'wave_period_sigma', 'wave_direction', 'wave_direction_sigma',
@@ -224,7 +230,7 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     rows = []
     lines = ['| heading | Hs [m] | Tp [s] | Hs est [m] | Hs err | Hs at CG [m] | err vs CG | Tp est [s] | Tp err | '
-             'dir err [deg] | ambiguous |', '|---|---|---|---|---|---|---|---|---|---|---|']
+             'dir err [deg] | ambiguous | capsized at [s] |', '|---|---|---|---|---|---|---|---|---|---|---|---|']
     pairs = ([tuple(float(x) for x in c.split(':')) for c in a.cases] if a.cases
              else [(hs, tp) for hs in a.heights for tp in a.periods])
     for name in a.headings:
@@ -240,7 +246,7 @@ def main(argv=None) -> int:
                         f'{fmt(r.get("hs_err_cg") if r.get("hs_err_cg") is None else 100 * r["hs_err_cg"], "+.0f")} % | '
                         f'{fmt(r.get("wave_period"), ".2f")} | '
                         f'{fmt(None if r["tp_err"] is None else 100 * r["tp_err"], "+.0f")} % | '
-                        f'{fmt(r["dir_err_deg"], "+.0f")} | {r.get("ambiguous")} |')
+                        f'{fmt(r["dir_err_deg"], "+.0f")} | {r.get("ambiguous")} | {fmt(r["capsized_at"], ".1f")} |')
                 lines.append(line)
                 print(line, flush=True)
     ok = [r for r in rows if None not in (r['hs_err'], r['tp_err'], r['dir_err_deg'])]
@@ -250,6 +256,7 @@ def main(argv=None) -> int:
         'hs_within_15pct_of_cg': sum(1 for r in ok if r['hs_err_cg'] is not None and abs(r['hs_err_cg']) <= 0.15),
         'tp_within_10pct': sum(1 for r in ok if abs(r['tp_err']) <= 0.10),
         'dir_within_20deg': sum(1 for r in ok if abs(r['dir_err_deg']) <= 20.0),
+        'capsized': sum(1 for r in rows if r['capsized_at'] is not None),
         'hs_err_max_abs': max((abs(r['hs_err']) for r in ok), default=None),
         'tp_err_max_abs': max((abs(r['tp_err']) for r in ok), default=None),
         'dir_err_max_abs_deg': max((abs(r['dir_err_deg']) for r in ok), default=None),
