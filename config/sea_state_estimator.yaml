@@ -55,4 +55,5 @@
       max_specific_force: 156.9  # [m/s^2]
       max_angular_rate: 7.85  # [rad/s]
       max_tilt: 0.7854  # [rad]
+      off_surface_margin: 1.3  # [s]
       g: 9.81  # [m/s^2]

@@ -223,57 +223,52 @@ def test_bad_input_is_counted_and_never_corrupts_the_estimate_then_goes_stale():
     assert est.data_span() == 0.0
 
 
-def broach(record, t0, duration=3.0, roll_deg=65.0, heave_acc=4.0):
-    """The record with a broach from t0: the craft heels to roll_deg and back (a half sine) for
-    ``duration`` s, while its vertical acceleration swings by heave_acc [m/s^2] (one slow cycle),
-    nothing the sea does: the samples are rotated by the heel, so gravity comes out exact and only
-    the event's own acceleration is wrong for a buoy."""
+def _rotation(q):
+    """body -> map rotation matrix of a quaternion (x, y, z, w)."""
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def broach(record, t0, duration=3.0, roll_deg=110.0):
+    """The record with a broach from t0: the craft heels to roll_deg and back (a half sine over
+    ``duration`` s) while it heaves with the sea as before: the same specific force in map, seen from
+    the heeled body. Past 90 deg the craft is briefly on its side and beyond."""
     out = []
     for t, q, w, f in record:
         if not t0 <= t < t0 + duration:
             out.append((t, q, w, f))
             continue
-        x = (t - t0) / duration
-        roll = math.radians(roll_deg) * math.sin(math.pi * x)
-        f_map = np.array([0.0, 0.0, G + heave_acc * math.sin(2.0 * math.pi * x)])
-        c, s_ = math.cos(roll), math.sin(roll)
-        r = np.array([[1.0, 0.0, 0.0], [0.0, c, -s_], [0.0, s_, c]])     # body -> map, heading 0
-        out.append((t, quaternion_from_euler(roll, 0.0, 0.0), w, tuple(r.T @ f_map)))
+        f_map = _rotation(q) @ np.asarray(f)
+        roll = math.radians(roll_deg) * math.sin(math.pi * (t - t0) / duration)
+        q_new = quaternion_from_euler(roll, 0.0, 0.0)
+        out.append((t, q_new, w, tuple(_rotation(q_new).T @ f_map)))
     return out
 
 
 def test_a_broach_is_counted_off_the_surface_and_never_becomes_a_sea():
-    """A craft heeled past max_tilt is no wave buoy: its samples are rejected (imu_off_surface),
-    the window restarts, the estimate before the event is held, and after min_window of samples on
-    the surface again the sea is read as before. With the gate opened (max_tilt 80 deg) the same
-    broach is integrated into the heave at a 20 s period."""
-    comp = jonswap_components(1.2, 6.5, math.pi)
-    clean = surface_record(comp, 5.0, 0.0, duration=200.0)
-    t_event = 100.0
-    rec = broach(clean, t_event)
-    est = SeaStateEstimator(PARAMS)
-    held = []
-    for t, q, w, f in rec:
-        est.add_imu(t, q, w, f)
-        est.add_odom(t, 5.0, 0.0, 0.0)
-        if est.due(t):
-            est.update(t)
-        if t_event < t < t_event + PARAMS.min_window:
-            e = est.current(t)
-            held.append(None if e is None else e.wave_height)
-    assert est.rejected['imu_off_surface'] > 0.4 * 3.0 * RATE    # heeled past 45 deg for half the event
-    before = held[0]
-    assert before == pytest.approx(1.2, rel=0.15)
-    assert all(h == before for h in held)                   # held through the event, not re-read
-    e = est.current(rec[-1][0])
+    """A craft heeled past max_tilt is no slope sensor: those samples are counted (imu_off_surface),
+    their slopes dropped and their heave kept, so the sea read through the event is the sea's.
+    Opening the gate (max_tilt 89 deg, a heel to 85 deg) lets the heel's slopes in, and the period and
+    direction go wrong (1.8 s and 95 deg off, measured)."""
+    comp = jonswap_components(1.2, 6.5, 0.75 * math.pi)
+    clean = surface_record(comp, 5.0, 0.0, duration=150.0)
+    rec = broach(clean, 120.0)
+    est, t_end = run(rec, 5.0, 0.0)
+    assert est.rejected['imu_off_surface'] > 1.0 * RATE      # past 45 deg for 2.2 of the 3 s
+    e = est.current(t_end)
+    ref = run(clean, 5.0, 0.0)[0].current(t_end)
+    assert e.wave_height == pytest.approx(ref.wave_height, rel=0.03)
+    assert e.wave_period == pytest.approx(ref.wave_period, rel=0.03)
+    assert abs(math.degrees(wrap_angle(e.wave_direction - ref.wave_direction))) < 3.0
     assert e.wave_height == pytest.approx(1.2, rel=0.15)
-    assert e.wave_period == pytest.approx(6.5, rel=0.10)
-    # the same record with the gate opened: the broach is read as sea
+    # the gate opened to 89 deg: the heel's slopes are read as the sea's
     open_gate = SeaEstimatorParams(heave_natural_frequency=100.0, heave_damping_ratio=0.0,
-                                   attitude_correction=False, max_tilt=math.radians(80.0))
-    est2, t2 = run(rec[:int((t_event + 20.0) * RATE)], 5.0, 0.0, open_gate)
-    assert est2.rejected['imu_off_surface'] == 0
-    assert est2.current(t2).wave_height > 1.5 * 1.2
+                                   attitude_correction=False, max_tilt=math.radians(89.0))
+    e2 = run(broach(clean, 120.0, roll_deg=85.0), 5.0, 0.0, open_gate)[0].current(t_end)
+    assert (abs(e2.wave_period / ref.wave_period - 1.0) > 0.3
+            or abs(math.degrees(wrap_angle(e2.wave_direction - ref.wave_direction))) > 45.0)
 
 
 def pulse_record(onsets, step, pulse_length, duration, noise=2.75e-3, seed=0):

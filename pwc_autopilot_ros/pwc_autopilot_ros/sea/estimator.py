@@ -110,9 +110,11 @@ Nothing is published that the data cannot support: no estimate before ``min_wind
 valid samples, no period / direction in seas below ``calm_height``, no phase unless as above,
 and nothing after the input stops for ``hold_time`` (stale). Bad input is counted under its
 reason (``rejected`` counters) and never enters the buffers; a gap longer than ``max_gap``
-restarts the analysis window, and so does a sample tilted beyond ``max_tilt`` (``imu_off_surface``:
-a craft capsizing, broaching or airborne is no wave buoy, and one such event in the window would
-be integrated into metres of spurious heave at a 20 s period).
+restarts the analysis window. A sample tilted beyond ``max_tilt`` (broaching, capsizing) is counted
+as ``imu_off_surface``: its up axis is not the surface normal, so its slopes are dropped, and those
+of the samples within ``off_surface_margin`` before and after it (the heel's build-up and decay),
+but its heave is kept (dropping it would leave a hole in the record the double integration cannot
+bridge: the capsizes of the batch were read as metres of heave at a 20 s period that way).
 """
 from __future__ import annotations
 
@@ -215,6 +217,9 @@ class SeaEstimatorParams:
     #                                      and the window restarted [rad] (45 deg: the steepest wave's slope is 30 deg,
     #                                      Stokes' 120 deg limiting crest; the hull's GZ peaks at 32 deg,
     #                                      python -m pwc_sim_ros.hydrostatics), [0.35, 1.4]
+    off_surface_margin: float = 1.3      # off_surface_margin: slopes also dropped this long before and after a sample
+    #                                      past max_tilt, the heel's build-up and decay [s] (the roll natural period
+    #                                      2 pi sqrt(I_44' / m g GM_T) = 1.26 s, docs/plant.md), [0, 10]
     g: float = GRAVITY                   # g: gravity [m/s^2]
 
 
@@ -429,8 +434,8 @@ class SeaStateEstimator:
         self._odom = deque()        # (t, v_east, v_north, yaw, east, north): position integrated from the velocity
         self._pos = (0.0, 0.0)      # (east, north) [m] of the last odom sample, dead-reckoned (trapezoid)
         self._wave_warp = None      # (k / omega_0, beta ENU, Doppler candidates) of the last published pulse sea
-        self._last_imu_t: Optional[float] = None    # the last accepted IMU sample (stale, phase age)
-        self._last_imu_stamp: Optional[float] = None  # the last in-order sample, accepted or off the surface (gaps)
+        self._last_imu_t: Optional[float] = None
+        self._off_surface_until = -math.inf   # slopes dropped until then (the heel after a sample past max_tilt)
         self._last_odom_t: Optional[float] = None
         self._next_update = -math.inf
         self.estimate: Optional[SeaEstimate] = None
@@ -454,34 +459,48 @@ class SeaStateEstimator:
         nq = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
         if abs(nq - 1.0) > 0.05:
             return self._reject('imu_bad_orientation')
-        if self._last_imu_stamp is not None and t <= self._last_imu_stamp:
+        if self._last_imu_t is not None and t <= self._last_imu_t:
             return self._reject('imu_stamp_backwards')
-        if self._last_imu_stamp is not None and t - self._last_imu_stamp > p.max_gap:
+        if self._last_imu_t is not None and t - self._last_imu_t > p.max_gap:
             self._reject('imu_gap')
-            self._restart()
-        self._last_imu_stamp = t
+            self._imu.clear()
+            self._phase_model = None
+            self._wave_warp = None
+        self._last_imu_t = t
         qx, qy, qz, qw = qx / nq, qy / nq, qz / nq, qw / nq
         # rows of R (body -> map): third column is the body z axis in map, third row maps to up
-        r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
-        if r22 < math.cos(p.max_tilt):
-            # not riding the surface: its heave and slopes are not the sea's, and the window's double
-            # integration cannot bridge the event, so the analysis starts again after it (the estimate
-            # before it is held, and declared stale if the craft does not come back within hold_time)
-            self._restart()
-            return self._reject('imu_off_surface')
-        self._last_imu_t = t
         r20 = 2.0 * (qx * qz - qw * qy)
         r21 = 2.0 * (qy * qz + qw * qx)
+        r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
         fx, fy, fz = specific_force
         a_up = r20 * fx + r21 * fy + r22 * fz - p.g
         n_e = 2.0 * (qx * qz + qw * qy)          # R[0, 2]
         n_n = 2.0 * (qy * qz - qw * qx)          # R[1, 2]
         n_u = r22
-        self._imu.append((t, a_up, -n_e / n_u, -n_n / n_u, float(angular_velocity[0]),
-                          float(angular_velocity[1])))
+        off_surface = n_u < math.cos(p.max_tilt)
+        if off_surface:
+            # heeled past any wave's slope (broaching, capsizing): the up axis is not the surface normal,
+            # so the slopes are dropped (the analysis interpolates across them); the heave is kept, since
+            # the double integration needs every sample (a hole bridged by interpolation loses the
+            # velocity the craft gained in it and reads metres of heave at a 20 s period)
+            self._reject('imu_off_surface')
+            s_e = s_n = math.nan
+            self._off_surface_until = t + p.off_surface_margin
+            # and the heel's build-up before it, already in the window
+            for i in range(len(self._imu) - 1, -1, -1):
+                row = self._imu[i]
+                if row[0] < t - p.off_surface_margin:
+                    break
+                if not math.isnan(row[2]):
+                    self._imu[i] = (row[0], row[1], math.nan, math.nan) + row[4:]
+        elif t < self._off_surface_until:
+            s_e = s_n = math.nan                 # the heel's decay after it
+        else:
+            s_e, s_n = -n_e / n_u, -n_n / n_u
+        self._imu.append((t, a_up, s_e, s_n, float(angular_velocity[0]), float(angular_velocity[1])))
         while self._imu and self._imu[0][0] < t - p.window:
             self._imu.popleft()
-        return None
+        return 'imu_off_surface' if off_surface else None
 
     def add_odom(self, t, u, v, yaw) -> Optional[str]:
         """pwc/odom: body surge / sway over ground (FLU) and ENU yaw."""
@@ -499,12 +518,6 @@ class SeaStateEstimator:
         while self._odom and self._odom[0][0] < t - self.params.window:
             self._odom.popleft()
         return None
-
-    def _restart(self) -> None:
-        """Drop the analysis window and the trackers (after a gap or off the surface)."""
-        self._imu.clear()
-        self._phase_model = None
-        self._wave_warp = None
 
     def _reject(self, reason: str) -> str:
         self.rejected[reason] += 1
@@ -588,7 +601,10 @@ class SeaStateEstimator:
         q = max(1, int(round(fs_in / p.analysis_rate)))
         fs_in = q * p.analysis_rate                     # resample onto the grid the decimation needs
         tu = np.arange(t[0], t[-1], 1.0 / fs_in)
-        cols = [np.interp(tu, t, arr[:, i]) for i in (1, 2, 3)]
+        cols = [np.interp(tu, t, arr[:, 1])]
+        for i in (2, 3):                                # slopes: across the samples off the surface
+            ok = np.isfinite(arr[:, i])
+            cols.append(np.interp(tu, t[ok], arr[ok, i]) if np.count_nonzero(ok) > 1 else np.zeros_like(tu))
         if q > 1:
             sos = decimation_filter(q)
             cols = [signal.sosfiltfilt(sos, c)[::q] for c in cols]
