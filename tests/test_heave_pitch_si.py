@@ -49,6 +49,77 @@ def test_cached_constants_equal_their_modules():
     assert STRIP.planing_onset_speed == pytest.approx(planing.onset_speed(), rel=1e-12)
 
 
+def test_froude_krylov_inertia_is_the_displaced_waters_and_only_the_options():
+    """rho int S dx, rho int x S dx, rho int x^2 S dx over the hull's stations (added_mass.py): the displaced
+    water's mass is the craft's (348 kg: the waterline is solved for m / rho), its first moment about G is zero
+    (LCB = LCG) and its pitch inertia 223.0 kg m^2 (radius of gyration 0.80 m). EQ48 has none, in the plant's
+    sea too."""
+    from pwc_sim_ros.physics.waves import IrregularWaves
+    fk = am.pwc_displaced_water_inertia()
+    m_w, s_w, j_w = STRIP.froude_krylov_inertia
+    assert m_w == pytest.approx(fk.mass, rel=1e-12) and m_w == pytest.approx(STRIP.mass, rel=1e-9)
+    assert s_w == 0.0 and fk.first_moment == pytest.approx(0.0, abs=1e-9)          # [kg m]
+    assert j_w == pytest.approx(fk.pitch_inertia, rel=1e-12) and j_w == pytest.approx(223.0, abs=0.05)
+    assert STRIP.wave_froude_krylov_inertia == STRIP.froude_krylov_inertia
+    assert CraftParameters().wave_froude_krylov_inertia is None
+    assert IrregularWaves(1, 2.0, 5.0, 0.0).froude_krylov is None
+    assert IrregularWaves(1, 2.0, 5.0, 0.0, froude_krylov=STRIP.wave_froude_krylov_inertia).froude_krylov == \
+        STRIP.froude_krylov_inertia
+
+
+@pytest.mark.parametrize('phase', [0.0, math.pi / 2.0, 2.2])
+def test_froude_krylov_inertia_is_the_incident_acceleration_summed_over_the_hulls_stations(phase):
+    """The term waves.long_wave_loads adds (difference with and without it) equals the pressure gradient of a
+    long wave on the displaced volume computed station by station: sum of w_i rho S(x_i) a_z(x_i) in heave and
+    -x_i times it in pitch (bow up), a_z(x) = a omega^2 cos(arg - k x) the water's vertical (down) acceleration at
+    a fixed point; at 6 m/s the same (the incident pressure does not depend on the craft's speed), and on a
+    pitched craft the vertical force is resolved on the hull (a surge share -sin(theta) F)."""
+    import numpy as np
+    from pwc_sim_ros.physics.hydrostatics import integration_weights
+    from pwc_sim_ros.physics.waves import long_wave_loads
+    sec = am.hull_sections(Hydrostatics(pwc_hull()))
+    w_i = integration_weights(sec.x) * RHO_SEA_WATER * sec.area             # [kg/m] x [m]
+    amp, period = 1.0, 12.0                # 225 m long
+    omega = 2.0 * math.pi / period
+    k = omega * omega / 9.81
+    a, kx, ky = np.array([[amp]]), np.array([[k]]), np.array([[0.0]])
+    acc = amp * omega ** 2 * np.cos(phase - k * sec.x)                       # down, at each station
+    fz, my = float(w_i @ acc), float(-(w_i * sec.x) @ acc)
+    # the long-wave limit keeps a_z(x) to first order in k x about G; the station sums hold the rest (the
+    # volume's third moment k^2 rho int x^3 S dx / 2 in pitch, 0.4 % of the pitch term here): 1 % of each
+    # term's amplitude, m_w a omega^2 [N] and J_w a k omega^2 [N m]
+    tol_f, tol_m = 0.01 * STRIP.froude_krylov_inertia[0] * amp * omega ** 2, \
+        0.01 * STRIP.froude_krylov_inertia[2] * amp * k * omega ** 2
+    for theta, speed in ((0.0, 0.0), (0.0, 6.0), (0.2, 6.0)):
+        def loads(fk):
+            return long_wave_loads(a, kx, ky, np.array([omega]), np.array([[phase]]), np.array([0.0]),
+                                   np.array([theta]), 0.0, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0),
+                                   craft_velocity=np.array([[speed, 0.0]]), froude_krylov=fk)[0]
+        d = loads(STRIP.wave_froude_krylov_inertia) - loads(None)
+        assert d[2] == pytest.approx(math.cos(theta) * fz, abs=tol_f)
+        assert d[0] == pytest.approx(-math.sin(theta) * fz, abs=tol_f)
+        assert d[4] == pytest.approx(my, abs=tol_m)
+        assert d[1] == d[3] == d[5] == 0.0
+
+
+@pytest.mark.parametrize('period', [4.0, 10.0])
+def test_a_craft_at_rest_heaves_and_pitches_with_a_long_wave(period):
+    """At rest in a long regular wave the craft rides it: heave / surface 1 to 0.05 % with the Froude-Krylov
+    inertia (without: 1.018 at T 4 s, 1.003 at T 10 s), pitch / slope closer to 1 than without (0.989 against
+    1.036 at T 4 s; 0.998 against 1.006 at T 10 s) and as the one-degree-of-freedom equation predicts with
+    J_w 223.0 for the craft's I_yy 187.2 kg m^2 (a craft with I_yy = J_w would ride it exactly)."""
+    with_fk = hp.regular_wave_at_rest(STRIP, period)
+    without = hp.regular_wave_at_rest(STRIP.with_(froude_krylov_inertia=(0.0, 0.0, 0.0)), period)
+    print(with_fk, without)
+    for r in (with_fk, without):
+        assert r['heave_correlation'] > 0.999 and r['pitch_correlation'] > 0.999
+    assert with_fk['heave_ratio'] == pytest.approx(1.0, abs=5e-4)
+    assert abs(with_fk['heave_ratio'] - 1.0) < 0.5 * abs(without['heave_ratio'] - 1.0)
+    assert abs(with_fk['pitch_ratio'] - 1.0) < 0.5 * abs(without['pitch_ratio'] - 1.0)
+    assert with_fk['pitch_ratio'] == pytest.approx(with_fk['pitch_predicted'], rel=5e-3)
+    assert abs(with_fk['pitch_ratio'] - 1.0) < 0.015
+
+
 def test_radiation_damping_constants_equal_the_strip_theory_at_the_natural_frequencies():
     from pwc_sim_ros.physics import radiation as rd
     hr = rd.HullRadiation()
@@ -120,8 +191,8 @@ def test_without_the_planing_stiffness_the_craft_diverges_in_pitch(speed):
 
 @pytest.mark.parametrize('direction', [math.pi, 0.0])
 def test_pitch_follows_a_long_wave_slope_at_5_m_s(direction):
-    """T 10 s (156 m), head and following: pitch RMS within 3 % of the slope's, in phase (measured 0.997 and
-    1.001; the eq. 48 plant 1.110 and 0.903). The planing stiffness, transom and Munk terms act on the
+    """T 10 s (156 m), head and following: pitch RMS within 3 % of the slope's, in phase (measured 0.998 and
+    0.996; without the Froude-Krylov inertia 0.997 and 1.001; the eq. 48 plant 1.110 and 0.903). The planing stiffness, transom and Munk terms act on the
     motion relative to the water (waves.long_wave_loads), so a craft riding the wave meets none of them."""
     r = hp.regular_wave_pitch(STRIP, 10.0, direction)
     print(r)
@@ -130,9 +201,10 @@ def test_pitch_follows_a_long_wave_slope_at_5_m_s(direction):
 
 
 def test_irregular_head_sea_with_strip_theory_keeps_its_speed():
-    """Issue 12's case (Hs 2 m, Tp 5 s, seed 0, 5 m/s throttle, 90 s): measured made good 5.23 m/s, max pitch
-    21 deg, jet out of the water 1.5 % of the time (eq. 48: 4.89 m/s, 32.9 deg, 4.2 %). Made good above the
-    calm-water 5 m/s is the model's known fault (no added resistance in waves; docs/plant.md), bounded here."""
+    """Issue 12's case (Hs 2 m, Tp 5 s, seed 0, 5 m/s throttle, 90 s): measured made good 5.18 m/s, max pitch
+    20 deg, jet out of the water 0.9 % of the time (without the Froude-Krylov inertia 5.23 m/s, 21 deg, 1.5 %;
+    eq. 48: 4.89 m/s, 32.9 deg, 4.2 %). Made good above the calm-water 5 m/s (1.036 x calm; main's default-plant
+    bound is 1.01 x) is the model's known fault (no added resistance in waves; docs/plant.md), bounded here."""
     r = hp.head_sea(STRIP, 5.0)
     print(r)
     assert not r['capsized']
@@ -148,15 +220,16 @@ def test_tables_4_and_5_hold_with_strip_theory():
 
 
 def test_monte_carlo_batch_sea_carries_the_speed_terms_craft_by_craft():
-    """BatchIrregularWaves stacks the option's speed terms: its loads are the one-craft seas' row by row,
-    and they differ from the same seas without the terms (so the terms are really applied)."""
+    """BatchIrregularWaves stacks the option's speed terms and Froude-Krylov inertia: its loads are the one-craft
+    seas' row by row, and they differ from the same seas without them (so they are really applied)."""
     import numpy as np
     from pwc_sim_ros.evaluation import monte_carlo as mc
     from pwc_sim_ros.physics.waves import IrregularWaves
 
     def sea(i, terms):
         return IrregularWaves(1, 2.0, 5.0 + i, 0.4 * i, seed=i, added_mass=STRIP.wave_added_mass,
-                              speed_terms=terms)
+                              speed_terms=terms,
+                              froude_krylov=None if terms is None else STRIP.wave_froude_krylov_inertia)
     n = 3
     singles = [sea(i, STRIP.pitch_speed_terms) for i in range(n)]
     batch = mc.BatchIrregularWaves([sea(i, STRIP.pitch_speed_terms) for i in range(n)])
@@ -172,3 +245,7 @@ def test_monte_carlo_batch_sea_carries_the_speed_terms_craft_by_craft():
         assert np.max(np.abs(plain.update(t, eta, nu)[:, 4] - tau[:, 4])) > 1.0       # N m
     with pytest.raises(ValueError):
         mc.BatchIrregularWaves([sea(0, STRIP.pitch_speed_terms), sea(1, None)])
+    mixed = [sea(0, STRIP.pitch_speed_terms), sea(1, STRIP.pitch_speed_terms)]
+    mixed[1].froude_krylov = None
+    with pytest.raises(ValueError):
+        mc.BatchIrregularWaves(mixed)

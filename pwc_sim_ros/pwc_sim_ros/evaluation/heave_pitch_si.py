@@ -8,11 +8,15 @@ option (STRIP_THEORY) side by side (docs/plant.md, "SI heave and pitch as an opt
   held; natural frequency |lambda| and damping ratio -Re lambda / |lambda| of each complex pair, or the
   real eigenvalues), and the net static pitch stiffness at constant depth, -(dM/dtheta + u dM/dw) [N m/rad]
   (w = u theta for a trimmed craft running level);
-* the irregular head sea Hs 2 m, Tp 5 and 7 s, seed 0, throttle held for 5 m/s, heading held by a PD,
-  90 s, dt 0.01 s (as tests/test_waves_on_plant.py): mean u, made good, min u, max |pitch|, % of steps with
-  the jet ventilated;
-* a long regular wave (amplitude 0.25 m, T 10 s, long-crested) head-on and following at the 5 m/s
+* the irregular head sea Hs 2 m, Tp 5 and 7 s, seeds 0, 1, 2 (``--seeds``), throttle held for 5 m/s, heading
+  held by a PD, 90 s, dt 0.01 s (as tests/test_waves_on_plant.py): mean u, made good, min u, max |pitch|, % of
+  steps with the jet ventilated; for the first seed the mean body-x force balance
+  (``surge_terms``: thrust, drag, Coriolis, relative-immersion buoyancy along the pitched hull, the sea's
+  other surge loads term by term); in waves the option also without its Froude-Krylov inertia, for comparison;
+* a long regular wave (amplitude 0.25 m, T 10 and 6 s, long-crested) head-on and following at the 5 m/s
   throttle: pitch RMS / slope RMS over 60-120 s, their correlation, and the mean u;
+* a craft at rest in a long regular wave (T 4, 6, 10 s, no hull averaging): heave / surface and pitch / slope
+  against the one-degree-of-freedom prediction (``regular_wave_at_rest``);
 * Tables 4-5 (identification.identify_surge / identify_nomoto).
 
 Benchmark-style figures, not assertions (tests/test_heave_pitch_si.py holds the claims).
@@ -28,7 +32,7 @@ from pwc_sim_ros.physics.craft_parameters import CraftParameters, HeavePitchAdde
 from pwc_sim_ros.physics.identification import (NOMOTO_TARGETS, SURGE_TARGETS, identify_nomoto, identify_surge,
                                                 throttle_for_speed)
 from pwc_sim_ros.physics.plant_model import _VECTOR, PlantModel, _derivative
-from pwc_sim_ros.physics.waves import IrregularWaves
+from pwc_sim_ros.physics.waves import IrregularWaves, long_wave_loads
 
 DT = 0.01
 FULL_STEER = math.radians(24.0)
@@ -95,33 +99,85 @@ def calm_water_modes(craft: CraftParameters, speed: float) -> dict:
             'max_real': float(np.max(lam.real))}
 
 
+SURGE_TERMS = ('thrust', 'drag', 'coriolis', 'immersion', 'wave_slope', 'wave_damping', 'wave_added_mass',
+               'wave_froude_krylov_inertia')
+
+
+def surge_terms(plant: PlantModel, sea: IrregularWaves, t: float) -> dict:
+    """The body-x forces [N] on the craft at the plant's state (the sea's loads as ``plant.step`` takes them,
+    at the start of the step), by term: the jet's thrust (``plant.thrust`` of the step before), the surge drag
+    (eq. 53 and the linear X_u on u), the Coriolis term -(M3 q w - M2 r v), the relative-immersion buoyancy
+    along the pitched hull (the plant's k_z D sin(theta) plus the sea's -sin(theta) (-rho g A_wp zeta), i.e.
+    k_z (D + zeta) sin(theta)), and the sea's other surge loads one by one (waves.long_wave_loads with only that
+    term's coefficients): the horizontal Froude-Krylov slope force, the linear damping of the orbital velocity,
+    the added mass of the water's acceleration, the vertical Froude-Krylov inertia resolved on the pitched hull."""
+    k = plant._k
+    eta, nu = plant.eta, plant.nu
+    u, v, w, q, r = nu[0, 0], nu[0, 1], nu[0, 2], nu[0, 4], nu[0, 5]
+    psi = eta[:, 5]
+    arg = sea._arg(t, eta[:, 0], eta[:, 1])
+    rel = sea.component_direction - psi[:, None]
+    kx, ky = sea.wave_number * np.cos(rel), sea.wave_number * np.sin(rel)
+    a = np.broadcast_to(sea.amplitude, arg.shape)
+    if sea.hull_averaging:
+        a = a * (np.sinc(kx * (sea.length / (2.0 * math.pi))) * np.sinc(ky * (sea.beam / (2.0 * math.pi))))
+    zero3, zero4 = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0)
+
+    def part(heave=0.0, gain=0.0, damping=zero3, added=zero4, fk=None):
+        return float(long_wave_loads(a, kx, ky, sea.omega, arg, eta[:, 3], eta[:, 4], heave, 0.0, 0.0, gain,
+                                     damping, 0.0, added, 0.0, nu[:, :2], None, fk)[0, 0])
+    return {'thrust': float(plant.thrust[0]),
+            'drag': -k.d_u * u * abs(u) / (1.0 + abs(u)) - k.du1 * u,
+            'coriolis': -(k.M3 * q * w - k.M2 * r * v),
+            'immersion': k.kz * eta[0, 2] * math.sin(eta[0, 4]) + part(heave=sea.heave_stiffness),
+            'wave_slope': part(gain=sea.horizontal_gain),
+            'wave_damping': part(damping=sea.linear_damping),
+            'wave_added_mass': part(added=sea.added_mass),
+            'wave_froude_krylov_inertia': part(fk=sea.froude_krylov) if sea.froude_krylov is not None else 0.0}
+
+
 def head_sea(craft: CraftParameters, peak_period: float, seed: int = 0, duration: float = 90.0,
-             speed: float = 5.0) -> dict:
-    """Irregular head sea Hs 2 m at the 5 m/s throttle, heading held (tests/test_waves_on_plant.py)."""
+             speed: float = 5.0, balance: bool = False) -> dict:
+    """Irregular head sea Hs 2 m at the 5 m/s throttle, heading held (tests/test_waves_on_plant.py).
+    ``balance``: also the mean of each ``surge_terms`` term over the run [N] ('surge_balance'), their sum and
+    the surge inertia's (M1 times the mean du/dt) for comparison."""
     thr = throttle_for_speed(speed, craft)
     heading = math.pi
     sea = IrregularWaves(1, 2.0, peak_period, 0.0, seed=seed,
                          linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
                          lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
-                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms)
+                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
+                         froude_krylov=craft.wave_froude_krylov_inertia)
     plant = PlantModel(1, craft=craft, disturbances=[sea])
     plant.reset(eta=[0, 0, 0, 0, 0, heading], nu=[speed, 0, 0, 0, 0, 0], throttle=thr)
     u, pitch, vent, surge_force = [], [], 0, []
+    sums = dict.fromkeys(SURGE_TERMS, 0.0)
     steps = int(duration / DT)
     for _ in range(steps):
         err = math.remainder(heading - plant.eta[0, 5], 2.0 * math.pi)
         steer = min(max(1.5 * err - 0.3 * plant.nu[0, 5], -FULL_STEER), FULL_STEER)
+        if balance:
+            if plant.time == 0.0:
+                plant.thrust[0] = max(plant._k.k_t * craft.jet_velocity(thr) * (craft.jet_velocity(thr)
+                                                                                - plant.nu[0, 0]), 0.0)
+            for name, value in surge_terms(plant, sea, plant.time).items():
+                sums[name] += value
         plant.step(thr, steer, DT)
         u.append(plant.nu[0, 0])
         pitch.append(plant.eta[0, 4])
         surge_force.append(plant.tau_ext[0, 0])
         vent += int(plant.jet_ventilated[0])
     made_good = (plant.eta[0, 0] * math.cos(heading) + plant.eta[0, 1] * math.sin(heading)) / duration
-    return {'tp': peak_period, 'mean_u': float(np.mean(u)), 'made_good': made_good, 'min_u': float(np.min(u)),
-            'max_pitch_deg': math.degrees(float(np.max(np.abs(pitch)))),
-            'pitch_4sigma_deg': 4.0 * math.degrees(float(np.std(pitch))),
-            'ventilated_pct': 100.0 * vent / steps, 'mean_wave_surge_N': float(np.mean(surge_force)),
-            'capsized': bool(plant.capsized[0])}
+    out = {'tp': peak_period, 'mean_u': float(np.mean(u)), 'made_good': float(made_good),
+           'min_u': float(np.min(u)), 'max_pitch_deg': math.degrees(float(np.max(np.abs(pitch)))),
+           'pitch_4sigma_deg': 4.0 * math.degrees(float(np.std(pitch))),
+           'ventilated_pct': 100.0 * vent / steps, 'mean_wave_surge_N': float(np.mean(surge_force)),
+           'capsized': bool(plant.capsized[0])}
+    if balance:
+        out['surge_balance'] = {name: value / steps for name, value in sums.items()}
+        out['surge_balance_sum'] = sum(out['surge_balance'].values())
+        out['surge_inertia'] = plant._k.M1 * (u[-1] - speed) / duration
+    return out
 
 
 def regular_wave_pitch(craft: CraftParameters, period: float, direction: float, speed: float = 5.0,
@@ -131,7 +187,8 @@ def regular_wave_pitch(craft: CraftParameters, period: float, direction: float, 
     sea = IrregularWaves(1, 2.0 * amplitude, period, direction, spreading_s=None, seed=2,
                          linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
                          lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
-                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms)
+                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
+                         froude_krylov=craft.wave_froude_krylov_inertia)
     amp = np.zeros_like(sea.amplitude)
     amp[sea.peak_index] = amplitude
     sea.amplitude = amp
@@ -154,6 +211,58 @@ def regular_wave_pitch(craft: CraftParameters, period: float, direction: float, 
             'correlation': float(np.corrcoef(pitch, slope)[0, 1]), 'mean_u': float(np.mean(u))}
 
 
+def regular_wave_at_rest(craft: CraftParameters, period: float, amplitude: float = 0.25,
+                         direction: float = 0.0, duration: float = 120.0, settle: float = 60.0) -> dict:
+    """A craft at rest (no throttle) in a long-crested regular wave of ``period`` [s] and ``amplitude`` [m]
+    (the peak component of an IrregularWaves sea, no hull averaging, so the surface at G is the wave's):
+    heave -D against the surface zeta at G and pitch theta against the slope dzeta/dx_l over ``settle`` to
+    ``duration`` s. ``heave_ratio``, ``pitch_ratio``: RMS over RMS; ``*_correlation``; ``*_predicted``: the
+    one-degree-of-freedom response of the plant's linear heave (pitch) equation to the sea's excitation,
+    |k + i w B - (A + F) w^2| / |k + i w B - (M_RB + A) w^2| with k = rho g A_wp (m g GM_L), B = B33 (B55),
+    A = Z_wdot (M_qdot), M_RB = m (I_yy) and F the Froude-Krylov inertia m_w (J_w; 0 without it): 1 for a
+    craft that rides the wave, which it does in heave when F = m."""
+    sea = IrregularWaves(1, 2.0 * amplitude, period, direction, spreading_s=None, seed=2, hull_averaging=False,
+                         linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
+                         lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
+                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
+                         froude_krylov=craft.wave_froude_krylov_inertia)
+    amp = np.zeros_like(sea.amplitude)
+    amp[sea.peak_index] = amplitude
+    sea.amplitude = amp
+    plant = PlantModel(1, craft=craft, disturbances=[sea])
+    plant.reset()
+    j = sea.peak_index
+    k = sea.wave_number[j]
+    heave, zeta, pitch, slope = [], [], [], []
+    for i in range(int(duration / DT)):
+        plant.step(0.0, 0.0, DT)
+        t = (i + 1) * DT
+        if t < settle:
+            continue
+        arg = sea._arg(t, plant.eta[:, 0], plant.eta[:, 1])[0, j]
+        rel = sea.component_direction[j] - plant.eta[0, 5]
+        zeta.append(amplitude * math.cos(arg))
+        slope.append(amplitude * k * math.cos(rel) * math.sin(arg))
+        heave.append(-plant.eta[0, 2])
+        pitch.append(plant.eta[0, 4])
+    w = sea.omega[j]
+    fk = craft.wave_froude_krylov_inertia or (0.0, 0.0, 0.0)
+    m_a = craft.added_mass
+    iyy = craft.inertia[1]
+
+    def one_dof(stiff, damp, added, fk_inertia, rigid):
+        return abs(complex(stiff - (added + fk_inertia) * w * w, w * damp)) / abs(
+            complex(stiff - (rigid + added) * w * w, w * damp))
+    out = {'period': period, 'omega': float(w),
+           'heave_predicted': one_dof(craft.heave_stiffness, craft.heave_damping, m_a[2], fk[0], craft.mass),
+           'pitch_predicted': one_dof(craft.pitch_stiffness, craft.pitch_damping, m_a[4], fk[2], iyy)}
+    for name, resp, ref in (('heave', heave, zeta), ('pitch', pitch, slope)):
+        resp, ref = np.array(resp), np.array(ref)
+        out[name + '_ratio'] = float(np.std(resp) / np.std(ref))
+        out[name + '_correlation'] = float(np.corrcoef(resp, ref)[0, 1])
+    return out
+
+
 def tables(craft: CraftParameters) -> list:
     rows = []
     for thr, speed, tc in SURGE_TARGETS:
@@ -167,40 +276,62 @@ def tables(craft: CraftParameters) -> list:
     return rows
 
 
+def variants(waves: bool) -> list:
+    """(label, craft): EQ48 and STRIP_THEORY; in waves also STRIP_THEORY without the Froude-Krylov inertia
+    (``froude_krylov_inertia`` zeroed: the option as first landed), for comparison."""
+    rows = [('eq48', option(HeavePitchAddedMass.EQ48)), ('strip_theory', option(HeavePitchAddedMass.STRIP_THEORY))]
+    if waves:
+        rows.append(('strip, no F-K', rows[1][1].with_(froude_krylov_inertia=(0.0, 0.0, 0.0))))
+    return rows
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--quick', action='store_true', help='calm-water modes and one head sea only')
+    ap.add_argument('--seeds', default='0,1,2', help='head-sea seeds (comma-separated; default 0,1,2)')
     args = ap.parse_args(argv)
-    kinds = (HeavePitchAddedMass.EQ48, HeavePitchAddedMass.STRIP_THEORY)
     print('calm water, linearised heave/pitch (D, theta, w, q) about the straight run')
-    for kind in kinds:
-        craft = option(kind)
+    for label, craft in variants(False):
         for speed in SPEEDS:
             r = calm_water_modes(craft, speed)
             ms = '; '.join(f"{m['mode']} {m['omega_n']:.2f} rad/s zeta {m['zeta']:.3f}" if 'omega_n' in m
                            else f"{m['mode']} real {m['real']:+.2f} 1/s" for m in r['modes'])
-            print(f"  {kind.value:13s} u {r['speed']:5.2f} m/s  K_net {r['stiffness']:8.0f} N m/rad  "
+            print(f"  {label:13s} u {r['speed']:5.2f} m/s  K_net {r['stiffness']:8.0f} N m/rad  "
                   f"stable {r['stable']!s:5s}  {ms}")
-    print('irregular head sea Hs 2 m, seed 0, throttle for 5 m/s, 90 s')
-    for kind in kinds:
-        craft = option(kind)
+    seeds = (0,) if args.quick else tuple(int(x) for x in args.seeds.split(','))
+    print(f'irregular head sea Hs 2 m, seeds {seeds}, throttle for 5 m/s (calm 5.00 m/s), 90 s; seed 0 with the '
+          f'mean body-x force balance [N]')
+    for label, craft in variants(True):
         for tp in ((5.0,) if args.quick else (5.0, 7.0)):
-            r = head_sea(craft, tp)
-            print(f"  {kind.value:13s} Tp {tp:.0f} s: mean u {r['mean_u']:.2f}, made good {r['made_good']:.2f}, "
-                  f"min u {r['min_u']:.2f} m/s, max pitch {r['max_pitch_deg']:.1f} deg (4 sigma "
-                  f"{r['pitch_4sigma_deg']:.1f}), ventilated {r['ventilated_pct']:.1f} %, mean wave surge "
-                  f"{r['mean_wave_surge_N']:+.0f} N, capsized {r['capsized']}")
+            for seed in seeds:
+                r = head_sea(craft, tp, seed=seed, balance=seed == seeds[0])
+                print(f"  {label:13s} Tp {tp:.0f} s seed {seed}: mean u {r['mean_u']:.2f}, made good "
+                      f"{r['made_good']:.2f} ({r['made_good'] / 5.0:.3f} x calm), min u {r['min_u']:.2f} m/s, max "
+                      f"pitch {r['max_pitch_deg']:.1f} deg (4 sigma {r['pitch_4sigma_deg']:.1f}), ventilated "
+                      f"{r['ventilated_pct']:.1f} %, mean wave surge {r['mean_wave_surge_N']:+.0f} N, capsized "
+                      f"{r['capsized']}")
+                if 'surge_balance' in r:
+                    print('      ' + ', '.join(f'{k} {v:+.1f}' for k, v in r['surge_balance'].items())
+                          + f"; sum {r['surge_balance_sum']:+.1f} (M1 du/dt {r['surge_inertia']:+.1f})")
     if args.quick:
         return
-    print('long regular wave, amplitude 0.25 m, T 10 s, 5 m/s throttle: pitch RMS / slope RMS')
-    for kind in kinds:
-        craft = option(kind)
-        for name, direction in (('head', math.pi), ('following', 0.0)):
-            r = regular_wave_pitch(craft, 10.0, direction)
-            print(f"  {kind.value:13s} {name:9s}: ratio {r['ratio']:.3f}, correlation {r['correlation']:+.3f}, "
-                  f"mean u {r['mean_u']:.2f} m/s")
+    print('long regular wave, amplitude 0.25 m, 5 m/s throttle: pitch RMS / slope RMS')
+    for label, craft in variants(True):
+        for period in (10.0, 6.0):
+            for name, direction in (('head', math.pi), ('following', 0.0)):
+                r = regular_wave_pitch(craft, period, direction)
+                print(f"  {label:13s} T {period:4.1f} s {name:9s}: ratio {r['ratio']:.3f}, correlation "
+                      f"{r['correlation']:+.4f}, mean u {r['mean_u']:.2f} m/s")
+    print('at rest in a long regular wave, amplitude 0.25 m, no hull averaging: heave / surface and pitch / slope '
+          '(RMS ratios; one-DOF prediction)')
+    for label, craft in variants(True):
+        for period in (4.0, 6.0, 10.0):
+            r = regular_wave_at_rest(craft, period)
+            print(f"  {label:13s} T {period:4.1f} s: heave {r['heave_ratio']:.4f} (pred. {r['heave_predicted']:.4f}, "
+                  f"corr {r['heave_correlation']:.5f}), pitch {r['pitch_ratio']:.4f} (pred. {r['pitch_predicted']:.4f}"
+                  f", corr {r['pitch_correlation']:.5f})")
     print('Tables 4-5 (ideal actuators)')
-    rows = {kind: tables(option(kind)) for kind in kinds}
+    rows = {label: tables(craft) for label, craft in variants(False)}
     for a, b in zip(*rows.values()):
         test, inp, q, target, v_eq = a
         v_st = b[4]

@@ -282,6 +282,13 @@ class BatchIrregularWaves(WaveBookkeeping):
             raise ValueError('BatchIrregularWaves: the craft must all have or all lack the pitch speed terms')
         else:
             self.speed_terms = tuple(np.array(col, dtype=float) for col in zip(*terms))   # 4 x (n,)
+        fk = [s.froude_krylov for s in singles]                            # STRIP_THEORY's F-K inertia or None
+        if all(t is None for t in fk):
+            self.froude_krylov = None
+        elif any(t is None for t in fk):
+            raise ValueError('BatchIrregularWaves: the craft must all have or all lack the Froude-Krylov inertia')
+        else:
+            self.froude_krylov = tuple(np.array(col, dtype=float) for col in zip(*fk))        # 3 x (n,)
         self.peak_index = np.array([s.peak_index for s in singles], dtype=np.int64)
         self.g, self.length, self.beam, self.hull_averaging = s0.g, s0.length, s0.beam, s0.hull_averaging
         self._reset_crests()

@@ -187,6 +187,48 @@ def pwc_added_mass() -> AddedMass:
     return lewis_strip_added_mass(hull_sections(Hydrostatics(pwc_hull())))
 
 
+@dataclass(frozen=True)
+class DisplacedWaterInertia:
+    """Inertia of the water the hull displaces, upright at rest, about G: the coefficients of the long-wave
+    Froude-Krylov inertia force (``displaced_water_inertia``)."""
+    mass: float              # rho int S dx [kg] (= rho V = m at equilibrium)
+    first_moment: float      # rho int x S dx [kg m] (= rho V (LCB - LCG) = 0 here)
+    pitch_inertia: float     # rho int x^2 S dx [kg m^2]
+
+    def as_tuple(self) -> tuple:
+        """(mass [kg], first moment [kg m], pitch inertia [kg m^2]), the order of
+        ``CraftParameters.froude_krylov_inertia``."""
+        return (self.mass, self.first_moment, self.pitch_inertia)
+
+
+def displaced_water_inertia(sections: Sections, rho: float = RHO_SEA_WATER) -> DisplacedWaterInertia:
+    """rho int S dx, rho int x S dx, rho int x^2 S dx over the sections' immersed areas S(x) [m^2], x [m] from G
+    (forward +), with the stations' quadrature (``integration_weights``).
+
+    Where they enter (waves.long_wave_loads, CraftParameters.froude_krylov_inertia): the incident wave's
+    dynamic pressure p_I acts on the wetted hull; closing the hull at the calm waterplane S_0 (Gauss), the
+    force is -int_{S_B} p_I n dS = e_up int_{S_0} p_I dS - int_V grad p_I dV, and in the linearised incident
+    flow -grad p_I = rho du_I/dt (Euler at a fixed point), so the Froude-Krylov force is the waterplane's
+    hydrostatic part (rho g A_wp zeta, in the plant already) plus rho int_V du_I/dt dV: the water's
+    acceleration at a fixed point times the displaced water's mass distribution (the Smith effect of the
+    pressure's decay with depth; Newman 1977 sec. 6.17, Salvesen, Tuck & Faltinsen 1970's Froude-Krylov term
+    in the long-wave limit e^{kz} ~ 1 + kz). With the vertical acceleration a_z(x) = a_z(G) + x da_z/dx along
+    a long wave, the vertical part integrates to rho int S dx a_z(G) + rho int x S dx da_z/dx in heave and, as a
+    moment about G, to rho int x S dx a_z(G) + rho int x^2 S dx da_z/dx in pitch; da_z/dx is (minus, with z down)
+    the wave slope's angular acceleration. For the PWC hull at 348 kg in sea water (``pwc_displaced_water_inertia``):
+    348.0 kg (m / rho by construction of the waterline), 0 kg m (LCB = LCG upright, to 2e-13) and 223.0 kg m^2
+    (radius of gyration 0.800 m; the plant's rigid-body I_yy by the thesis's half-cylinder, eq. 21, is 187.2)."""
+    x, area = np.asarray(sections.x, float), np.asarray(sections.area, float)
+    w = integration_weights(x)
+    return DisplacedWaterInertia(float(rho * (w @ area)), float(rho * (w @ (x * area))),
+                                 float(rho * (w @ (x * x * area))))
+
+
+def pwc_displaced_water_inertia() -> DisplacedWaterInertia:
+    """``displaced_water_inertia`` of the PWC hull of ``hydrostatics.pwc_hull`` at 348 kg in sea water."""
+    return displaced_water_inertia(hull_sections(Hydrostatics(pwc_hull())))
+
+
 def thesis_eq48(rho: float, mass: float = MASS_KG, length: float = 3.35, a: float = 0.3, b: float = 0.75) -> tuple:
     """Eq. 48 as printed, with the density ``rho`` [kg/m^3]: (X_udot, ..., N_rdot)."""
     pi = math.pi

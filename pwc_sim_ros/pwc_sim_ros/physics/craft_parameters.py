@@ -19,7 +19,9 @@ Deviations from the thesis (see docs/plant.md and docs/deviations.md, '## Plant 
   ``heave_pitch_added_mass = HeavePitchAddedMass.STRIP_THEORY`` (an option, default EQ48) gives SI heave and
   pitch: strip theory's Z_wdot and M_qdot, radiation.py's B33 and B55, slender-body theory's dry-transom term
   (Faltinsen 2005 sec. 9.2) and a planing pitch stiffness from Savitsky 1964 (planing.py), the last two on the
-  motion relative to the water in waves (docs/plant.md, "SI heave and pitch as an option").
+  motion relative to the water in waves, and in waves the long-wave Froude-Krylov inertia in heave and pitch
+  (the displaced water's mass and pitch inertia times the incident acceleration; ``froude_krylov_inertia``,
+  waves.long_wave_loads) (docs/plant.md, "SI heave and pitch as an option").
 * Jet steering by the jet's momentum (jet_thrust.py): the nozzle deflects the whole momentum
   flux m_dot v_2, so the side force is m_dot v_2 sin s, while the axial force is
   m_dot (v_2 cos s - u_r) (the inlet's momentum drag m_dot u_r is not deflected).  The thesis
@@ -115,6 +117,12 @@ class CraftParameters:
     #                                      stiffness -m g d l_p / d tau at fixed load (planing.savitsky_trim_stiffness)
     planing_onset_speed: float = 0.6 * math.sqrt(9.81 * 1.5)  # U_0 [m/s] = 0.6 sqrt(g b), b = 1.5 m chine beam: C_v = 0.6, the lower
     #                                      bound of Savitsky's lift equation's range (Savitsky 1964, 0.60 <= C_v <= 13)
+    froude_krylov_inertia: tuple = (347.99999999999994, 0.0, 222.99523148148145)   # (rho int S dx [kg],
+    #                                      rho int x S dx [kg m], rho int x^2 S dx [kg m^2]): the displaced water's mass,
+    #                                      first and second moment about G over the sections' immersed areas S(x), rho
+    #                                      1025 kg/m^3 (added_mass.pwc_displaced_water_inertia(); test_heave_pitch_si
+    #                                      checks; the first moment is 1.6e-13 there, LCB = LCG): the long-wave
+    #                                      Froude-Krylov inertia in heave and pitch (waves.long_wave_loads)
     # --- restoring eq. 38 / 65-66 ------------------------------------------------------
     gm_transverse: float = 0.625         # GM_T [m], eq. 43/65
     gm_longitudinal: float = 3.47        # GM_L [m], eq. 44/66
@@ -245,6 +253,15 @@ class CraftParameters:
             return None
         return (float(self.transom_added_mass), float(self.transom_position),
                 float(self.planing_pitch_stiffness), float(self.planing_onset_speed))
+
+    @property
+    def wave_froude_krylov_inertia(self):
+        """(rho int S dx [kg], rho int x S dx [kg m], rho int x^2 S dx [kg m^2]) of ``froude_krylov_inertia``, the
+        long-wave Froude-Krylov inertia in heave and pitch the irregular sea applies (waves.long_wave_loads),
+        or None (EQ48: main's plant has none; with eq. 48's 3 kg of heave added mass it was never missed)."""
+        if not self.strip_theory_heave_pitch:
+            return None
+        return tuple(float(v) for v in self.froude_krylov_inertia)
 
     @property
     def wave_added_mass(self) -> tuple:

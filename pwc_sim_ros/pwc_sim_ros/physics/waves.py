@@ -337,7 +337,7 @@ def sample_spreading(rng: np.random.Generator, size: int, s: float | None) -> np
 def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_stiffness,
                     pitch_stiffness, horizontal_gain, linear_damping, lateral_force_depth=0.0,
                     added_mass=(0.0, 0.0, 0.0, 0.0), pitch_damping=0.0, craft_velocity=None,
-                    speed_terms=None) -> np.ndarray:
+                    speed_terms=None, froude_krylov=None) -> np.ndarray:
     """Body-frame generalised force (n, 6) of an irregular sea on a short craft [N, N m].
 
     a, kx, ky, arg: (n, K) hull-averaged amplitudes [m], wave-number components along
@@ -410,6 +410,32 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     -X_udot u dtheta_w/dt in heave: a craft riding a long wave (w = v_z, q = dtheta_w/dt) meets no Munk
     moment (docs/plant.md, "SI heave and pitch as an option"). With EQ48 (speed_terms None) these stay on
     the absolute velocity, as on main (X_udot - Z_wdot = 15.5 kg there).
+
+    ``froude_krylov`` (m_w [kg], s_w [kg m], J_w [kg m^2]), scalars or (n,) each, or None: the long-wave
+    Froude-Krylov inertia in heave and pitch (CraftParameters.wave_froude_krylov_inertia, STRIP_THEORY only;
+    derivation in added_mass.displaced_water_inertia). The incident pressure on the hull is the waterplane's
+    hydrostatic part (-rho g A_wp zeta above) plus rho int_V du_I/dt dV, the water's acceleration at a fixed
+    point over the displaced volume (Newman 1977 sec. 6.17; Salvesen, Tuck & Faltinsen 1970's Froude-Krylov
+    force with e^{kz} ~ 1 + kz). Level frame, z down, a_z = sum a omega^2 cos(arg) the vertical acceleration at
+    G and theta_w'' = -sum a kx omega^2 sin(arg) the slope's angular acceleration, both at a fixed point
+    (the incident pressure does not depend on the craft's speed; STF's Froude-Krylov term has omega_0, its
+    diffraction term omega_0 omega_e, as the added-mass term above):
+
+        Z_l += m_w a_z - s_w theta_w'',    M += J_w theta_w'' - s_w a_z
+
+    m_w = rho int S dx, s_w = rho int x S dx (0 about G: LCB = LCG), J_w = rho int x^2 S dx. Z_l is vertical in
+    the world, so it is resolved into body axes with the roll and pitch like the hydrostatic part (a surge share
+    -sin(theta) Z_l). The horizontal half of the same volume integral is already in the sea: X_l, Y_l =
+    -c_h m g dzeta/dx_l, -c_h m g dzeta/dy_l ARE rho V du_I/dt (deep water: du_I/dt = -g dzeta/dx at the
+    surface), and their moment about G at the centre of buoyancy, rho V BG du_I/dt, is the -m g BG part of
+    m g GM_L = m g (BM_L - BG) in M; so nothing horizontal is added. Why the vertical half was absent: the
+    sea took the vertical Froude-Krylov force as the surface's hydrostatic pressure alone (the pressure's decay
+    with depth neglected; its share -k V / A_wp of rho g A_wp zeta, 1.1 % at T 5 s), which the horizontal force,
+    having no hydrostatic part, could not do. Why it belongs with the option: in the relative-motion form the
+    sea supplies the added mass's A a_w; a craft riding a long wave needs (m + A) a_w, the rest being the
+    Froude-Krylov inertia. With eq. 48's 3 kg / 3 kg m^2 the heave and pitch resonances (11.9, 7.9 rad/s) lie
+    above the encounter band and the missing m a_z, J_w theta_w'' change the response little; with the SI
+    added mass (6.0, 4.1 rad/s) they lie in it. EQ48 (None) keeps main's sea bit-identical.
     """
     c, s = np.cos(arg), np.sin(arg)
     zeta = np.sum(a * c, axis=1)
@@ -455,6 +481,16 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
         tau[:, 2] += f_t - m_a[:, 0] * u_b * slope_x_rate
         tau[:, 4] += (-x_t * f_t + k_pl * np.maximum(ut * ut - u0 * u0, 0.0) * slope_x
                       + (m_a[:, 0] - m_a[:, 2]) * u_b * vz)
+    if froude_krylov is not None:
+        m_w, s_w, j_w = (np.asarray(v, dtype=float) for v in froude_krylov)
+        aw0 = a * omega * omega                          # the water's acceleration at a fixed point, per component
+        az0 = np.sum(aw0 * c, axis=1)                    # vertical (down) at G [m/s^2]
+        slope_x_accel0 = -np.sum(aw0 * kx * s, axis=1)   # d^2/dt^2 dzeta/dx_l at G [rad/s^2]
+        gx, gy, gz = level_to_body(0.0, 0.0, m_w * az0 - s_w * slope_x_accel0, phi, theta)
+        tau[:, 0] += gx
+        tau[:, 1] += gy
+        tau[:, 2] += gz
+        tau[:, 4] += j_w * slope_x_accel0 - s_w * az0
     return tau
 
 
@@ -504,7 +540,8 @@ class IrregularWaves(_WaveBase):
     (``long_wave_loads``: the long-wave diffraction terms); ``added_mass``
     (X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]) and ``pitch_damping``
     [N m s/rad] default to CraftParameters'; so do ``speed_terms`` (the dry-transom and planing
-    terms of the STRIP_THEORY option, None with the default EQ48; pass None or a tuple to override).
+    terms of the STRIP_THEORY option, None with the default EQ48; pass None or a tuple to override)
+    and ``froude_krylov`` (the option's heave and pitch Froude-Krylov inertia, None with EQ48; likewise).
     No second-order drift force.
 
     Phase and hits: r is the phase of the peak component at the craft, so r = 0
@@ -522,7 +559,8 @@ class IrregularWaves(_WaveBase):
                  beam: float = CRAFT_BEAM, gm_t: float = GM_T, gm_l: float = GM_L,
                  horizontal_coefficient: float = 1.0, hull_averaging: bool = True,
                  linear_damping=None, lateral_force_depth: float | None = None,
-                 added_mass=None, pitch_damping: float | None = None, speed_terms=False):
+                 added_mass=None, pitch_damping: float | None = None, speed_terms=False,
+                 froude_krylov=False):
         super().__init__(n, height, peak_period, direction)
         if peak_period <= 0.0:
             raise ValueError('peak period must be positive')
@@ -556,6 +594,10 @@ class IrregularWaves(_WaveBase):
             speed_terms = CraftParameters().pitch_speed_terms
         self.speed_terms = None if speed_terms is None else tuple(float(v) for v in speed_terms)
         #                  (a33(x_T) [kg/m], x_T [m], k_pl [kg], U_0 [m/s]) or None (long_wave_loads)
+        if froude_krylov is False:
+            froude_krylov = CraftParameters().wave_froude_krylov_inertia
+        self.froude_krylov = None if froude_krylov is None else tuple(float(v) for v in froude_krylov)
+        #                  (rho int S dx [kg], rho int x S dx [kg m], rho int x^2 S dx [kg m^2]) or None
 
         rng = np.random.default_rng(seed)
         k_n = int(n_components)
@@ -618,7 +660,7 @@ def irregular_sea_update(w, t: float, eta: np.ndarray, nu: np.ndarray) -> np.nda
                  * np.sinc(ky * (w.beam / (2.0 * math.pi))))
     tau = long_wave_loads(a, kx, ky, w.omega, arg, eta[:, 3], eta[:, 4], w.heave_stiffness, w.roll_stiffness,
                           w.pitch_stiffness, w.horizontal_gain, w.linear_damping, w.lateral_force_depth,
-                          w.added_mass, w.pitch_damping, nu[:, :2], w.speed_terms)
+                          w.added_mass, w.pitch_damping, nu[:, :2], w.speed_terms, w.froude_krylov)
 
     # encounter phase of the peak component, and hits (crest passing the CG)
     gamma = wrap_angle(w.direction - psi)
