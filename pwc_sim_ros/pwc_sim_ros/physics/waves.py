@@ -433,9 +433,10 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     with depth neglected; its share -k V / A_wp of rho g A_wp zeta, 1.1 % at T 5 s), which the horizontal force,
     having no hydrostatic part, could not do. Why it belongs with the option: in the relative-motion form the
     sea supplies the added mass's A a_w; a craft riding a long wave needs (m + A) a_w, the rest being the
-    Froude-Krylov inertia. With eq. 48's 3 kg / 3 kg m^2 the heave and pitch resonances (11.9, 7.9 rad/s) lie
-    above the encounter band and the missing m a_z, J_w theta_w'' change the response little; with the SI
-    added mass (6.0, 4.1 rad/s) they lie in it. EQ48 (None) keeps main's sea bit-identical.
+    Froude-Krylov inertia. At speed in a head sea the encounter frequencies reach the SI heave and pitch
+    resonances (6.0, 4.1 rad/s at rest) but stay below eq. 48's (11.9, 7.9), and the option's craft rides the
+    sea so closely that its small relative motion decides the mean surge force (docs/plant.md). EQ48 (None)
+    keeps main's sea bit-identical.
     """
     c, s = np.cos(arg), np.sin(arg)
     zeta = np.sum(a * c, axis=1)
