@@ -76,3 +76,25 @@ def test_the_same_fault_once_the_context_is_shut_down_ends_the_read_quietly(grap
     ctx.try_shutdown()
     assert list(take_waiting(_FaultySub(), ctx)) == []
     run_ready_events(_Node(ctx), [_FaultyHandle()])
+
+
+def test_qos_events_taken_out_of_the_wait_set_still_reach_their_callbacks(graph):
+    """events_out_of_wait_set / QosEventPoll (every lockstep node): an incompatible-QoS event of a
+    publisher, whose handler no executor waits on any more, still reaches its callback."""
+    from rclpy.event_handler import PublisherEventCallbacks
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from pwc_msgs_py.node_support import QosEventPoll
+    import rclpy
+    events = []
+    node = rclpy.create_node('qos_poll_probe', context=graph.context)
+    try:
+        node.create_publisher(Float64, 'qos_poll_probe', QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+                              event_callbacks=PublisherEventCallbacks(incompatible_qos=events.append))
+        poll = QosEventPoll(node)
+        assert poll.handlers and not any(h.callback_group.can_execute(h) for h in poll.handlers)
+        with graph.lock:      # a reliable reader cannot match a best-effort writer
+            graph.node.create_subscription(Float64, 'qos_poll_probe', lambda m: None, volatile_reliable_qos(1))
+        assert graph.wait_for(lambda: poll(force=True) or events, timeout=10), 'no incompatible-QoS event'
+        assert events[0].total_count >= 1
+    finally:
+        node.destroy_node()

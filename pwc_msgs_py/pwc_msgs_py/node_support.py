@@ -358,6 +358,23 @@ def _stopping(error: BaseException, context=None) -> bool:
 _not_waited_on = None
 
 
+def _make_not_waited_on() -> None:
+    """The callback group that never lets the executor run (or wait on) its entities."""
+    global _not_waited_on
+    from rclpy.callback_groups import CallbackGroup
+
+    class NotWaitedOn(CallbackGroup):
+        def can_execute(self, entity) -> bool:
+            return False
+
+        def beginning_execution(self, entity) -> bool:
+            return False
+
+        def ending_execution(self, entity) -> None:
+            pass
+    _not_waited_on = NotWaitedOn()
+
+
 def leave_out_of_wait_set(sub) -> list:
     """Take subscription sub and its QoS event handlers out of rclpy's executor wait set: sub is
     then read only by take_waiting() (a lockstep node reads its inputs once per tick,
@@ -368,25 +385,59 @@ def leave_out_of_wait_set(sub) -> list:
     rmw_fastrtps an event of a reader in the wait set wakes it while the reader has data not
     taken, so a subscription left out with its events in makes the executor spin until it
     is read."""
-    global _not_waited_on
     if _not_waited_on is None:
-        from rclpy.callback_groups import CallbackGroup
-
-        class NotWaitedOn(CallbackGroup):
-            def can_execute(self, entity) -> bool:
-                return False
-
-            def beginning_execution(self, entity) -> bool:
-                return False
-
-            def ending_execution(self, entity) -> None:
-                pass
-        _not_waited_on = NotWaitedOn()
+        _make_not_waited_on()
     sub.callback_group = _not_waited_on
     handlers = list(getattr(sub, 'event_handlers', None) or [])
     for h in handlers:
         h.callback_group = _not_waited_on
     return handlers
+
+
+#: wall s between two looks at the QoS events that events_out_of_wait_set() took out of the wait set
+QOS_EVENT_POLL_PERIOD = 1.0
+
+
+def events_out_of_wait_set(node) -> list:
+    """Take the QoS event handlers of every publisher and subscription of node out of rclpy's
+    executor wait set (the publishers and subscriptions themselves stay); returns them, for
+    QosEventPoll to run.
+
+    rclpy gives every publisher and subscription two handlers (incompatible QoS, incompatible
+    type: default callbacks that log a warning) and rebuilds its wait set, every handler in it,
+    at each wake-up: a lockstep node wakes several times per round, and the handlers were about a
+    third of what a wait cost it (cProfile of the hexagon scenario). Their events come at
+    discovery only (a reader and a writer that cannot match), so a look once a wall second
+    (QOS_EVENT_POLL_PERIOD) says the same, at most a second later. Handlers already left out
+    (leave_out_of_wait_set, run every tick) are not taken again."""
+    out = []
+    for entity in list(node.publishers) + list(node.subscriptions):
+        for h in list(getattr(entity, 'event_handlers', None) or []):
+            if _not_waited_on is not None and h.callback_group is _not_waited_on:
+                continue
+            out.append(h)
+    if out:
+        if _not_waited_on is None:
+            _make_not_waited_on()
+        for h in out:
+            h.callback_group = _not_waited_on
+    return out
+
+
+class QosEventPoll:
+    """Runs the handlers of events_out_of_wait_set(node) at most once per QOS_EVENT_POLL_PERIOD
+    (wall) when called (from a lockstep node's tick), and at once with force."""
+
+    def __init__(self, node):
+        self.node = node
+        self.handlers = events_out_of_wait_set(node)
+        self.last = -math.inf
+
+    def __call__(self, force: bool = False) -> None:
+        now = time.monotonic()
+        if force or now - self.last >= QOS_EVENT_POLL_PERIOD:
+            self.last = now
+            run_ready_events(self.node, self.handlers)
 
 
 def run_ready_events(node, handlers) -> None:
@@ -505,6 +556,9 @@ class LockstepParticipant:
             raise RuntimeError('lockstep needs use_sim_time (no /clock subscription on the node)')
         self._clock_cb = clock_sub.callback
         clock_sub.callback = self._on_clock
+        # the QoS events of the publishers (and of the readers still in the wait set): looked at
+        # once a wall second from the /clock callback, not rebuilt into every wait (QosEventPoll)
+        self._qos_poll = QosEventPoll(node)
 
     # -- message ordering ---------------------------------------------------------------
     def _wrap(self, sub) -> None:
@@ -548,6 +602,7 @@ class LockstepParticipant:
         pending = sorted(self.held + self._drain(), key=lambda e: (e[0], e[1]))
         self.held = []
         run_ready_events(self.node, self._events)
+        self._qos_poll()
         for e in pending:
             if e[0] < self.clock_rx:
                 e[2](e[3])
@@ -562,6 +617,7 @@ class LockstepParticipant:
         pending = sorted(self.held + self._drain(), key=lambda e: (e[0], e[1]))
         self.held = []
         run_ready_events(self.node, self._events)
+        self._qos_poll(force=True)
         for e in pending:
             e[2](e[3])
 

@@ -261,6 +261,10 @@ class LockstepMaster:
         self.rounds = 0
         self.held_reported = False      # lockstep_round: the hold at the current tick has been reported
         self.clock_masters = ClockMasterWatch('lockstep_clock_masters')   # other graphs on this domain
+        # the QoS events of the node's publishers and of the readers in its wait set: built at the
+        # first lockstep_round (the node has all its publishers then), looked at once a wall second
+        # (node_support.QosEventPoll) instead of in every wait of the master's executor
+        self.qos_poll = None
 
     def subscription_count(self) -> int:
         return self.pub.get_subscription_count()
@@ -337,6 +341,10 @@ def lockstep_round(node, master: LockstepMaster, sim_time: SimulatedTime, steps:
     the world. diag: a node_support.DiagnosticsPublisher."""
     import time
     m = master
+    if m.qos_poll is None:
+        from pwc_msgs_py.node_support import QosEventPoll
+        m.qos_poll = QosEventPoll(node)
+    m.qos_poll()
     wall = time.monotonic()
     waiting = sim_time.waiting
     target = sim_time.target(wall, m.subscription_count, sim_now=steps * dt_ns * 1e-9)
