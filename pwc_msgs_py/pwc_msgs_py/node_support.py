@@ -512,8 +512,8 @@ class LockstepParticipant:
     wake-up costing a full rebuild of rclpy's wait set. Every topic's reader
     must then hold a tick's messages (depth >= the messages of one
     lockstep_max_period: the data QoS's 10 holds 0.1 s of 50 Hz odometry; the
-    IMU reader's 200). run_node turns it on; the scenario runner's recorder,
-    which keeps every message, leaves it off.
+    IMU reader's 200). run_node turns it on, and so does the scenario runner for
+    its recorder (every reader 1,000 deep).
 
     A node gives these to run_node through a method lockstep_hooks() returning
     them as a dict (keyword arguments of this class); run_node stores the

@@ -11,7 +11,7 @@ rosbag2's MCAP storage writes, so Foxglove Studio, `ros2 bag` and
 which runs on the plant's /clock (simulated time).
 
 Nothing is lost: every subscription is reliable (a reliable writer resends
-what the reader missed) and deep (1,000 messages); the scenario runner compares
+what the reader missed) and deep (1,000 messages, the latched ones too); the scenario runner compares
 the recorded count of each topic with its publisher's own count (metrics.json
 `recording`). Each channel carries, as rosbag2 Jazzy writes it, the QoS its
 publishers offered (`offered_qos_profiles`, a YAML list in the channel
@@ -205,7 +205,11 @@ class McapRecorder:
             msg_type = message_class(type_name)
             self._types[topic] = msg_type
             if topic in topics.LATCHED_TOPICS:
+                # latched as its writers (transient local), but as deep as the others: in lockstep the
+                # runner takes the messages once per tick (LockstepParticipant take_at_tick), and
+                # sim/truth/sea/wave_phase comes with every plant state, 2-5 per tick
                 qos = latched_qos()
+                qos.depth = RECORDER_DEPTH
             else:
                 # reliable and deep: a message the reader missed is resent, a burst is not dropped
                 qos = QoSProfile(depth=RECORDER_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
