@@ -88,12 +88,14 @@ def test_qos_events_taken_out_of_the_wait_set_still_reach_their_callbacks(graph)
     events = []
     node = rclpy.create_node('qos_poll_probe', context=graph.context)
     try:
-        node.create_publisher(Float64, 'qos_poll_probe', QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+        best_effort = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
+        node.create_publisher(Float64, 'qos_poll_probe', best_effort,
                               event_callbacks=PublisherEventCallbacks(incompatible_qos=events.append))
         poll = QosEventPoll(node)
         assert poll.handlers and not any(h.callback_group.can_execute(h) for h in poll.handlers)
         with graph.lock:      # a reliable reader cannot match a best-effort writer
-            graph.node.create_subscription(Float64, 'qos_poll_probe', lambda m: None, volatile_reliable_qos(1))
+            graph.node.create_subscription(Float64, 'qos_poll_probe', lambda m: None,
+                                           volatile_reliable_qos(1))
         assert graph.wait_for(lambda: poll(force=True) or events, timeout=10), 'no incompatible-QoS event'
         assert events[0].total_count >= 1
     finally:

@@ -286,8 +286,8 @@ def run_mission(sc: Scenario, out_dir, real_time_factor: Optional[float] = None,
         # the recorder's readers (1,000 deep, latched ones too) are read once per tick, as every
         # node's are: not one executor wake-up per recorded message (~11 a round)
         participant = LockstepParticipant(
-            node, take_at_tick=True, next_wakeup=lambda ns: min([int(round(e.t * 1e9)) for e in pending if e.t * 1e9 > ns]
-                                             + [duration_ns]),
+            node, take_at_tick=True,
+            next_wakeup=lambda ns: min([int(round(e.t * 1e9)) for e in pending if e.t * 1e9 > ns] + [duration_ns]),
             hold=lambda ns: ns >= duration_ns, on_tick=lambda ns: fire_due(ns * 1e-9))
     from diagnostic_msgs.msg import DiagnosticArray
 
