@@ -162,9 +162,13 @@ def test_signed_link_refuses_injection_and_drift_is_flagged_without_key(graph, t
         assert all(round(m.latitude, 7) in stream_lats | early for m in got)      # nothing injected
         assert all(abs(m.longitude - LON0) < 1e-7 for m in got)
         assert len(got) == len({round(m.latitude, 7) for m in got})              # no replay came through
+        # the counters come with the node's 1 Hz /diagnostics: wait for every reason's count to come in
+        # (a snapshot taken as soon as two of them had could be a report older than the last replays)
         assert graph.wait_for(lambda: counter(diag, 'rejected_unsigned') >= injected['unsigned'] * 0.9
-                              and counter(diag, 'rejected_bad_mac') >= injected['other_key'] * 0.9, 5), \
-            diag_values(diag)
+                              and counter(diag, 'rejected_bad_mac') >= injected['other_key'] * 0.9
+                              and (counter(diag, 'rejected_replayed') + counter(diag, 'rejected_stale')
+                                   + counter(diag, 'rejected_reordered')) >= injected['replay'] * 0.9, 5), \
+            (diag_values(diag), injected)
         d = diag_values(diag)
         assert int(d.get('rejected_replayed', 0)) > 0 and int(d.get('rejected_stale', 0)) > 0, d
         assert (int(d.get('rejected_replayed', 0)) + int(d.get('rejected_stale', 0))
