@@ -201,10 +201,11 @@ def test_pitch_follows_a_long_wave_slope_at_5_m_s(direction):
 
 
 def test_irregular_head_sea_with_strip_theory_keeps_its_speed():
-    """Issue 12's case (Hs 2 m, Tp 5 s, seed 0, 5 m/s throttle, 90 s): measured made good 5.18 m/s, max pitch
-    20 deg, jet out of the water 0.9 % of the time (without the Froude-Krylov inertia 5.23 m/s, 21 deg, 1.5 %;
-    eq. 48: 4.89 m/s, 32.9 deg, 4.2 %). Made good above the calm-water 5 m/s (1.036 x calm; main's default-plant
-    bound is 1.01 x) is the model's known fault (no added resistance in waves; docs/plant.md), bounded here."""
+    """Issue 12's case (Hs 2 m, Tp 5 s, seed 0, 5 m/s throttle, 90 s): measured made good 5.11 m/s, max pitch
+    21 deg, jet out of the water 0.9 % of the time (without the added resistance 5.18 m/s, 20 deg, 0.9 %; without
+    it and the Froude-Krylov inertia 5.23 m/s, 21 deg, 1.5 %; eq. 48: 4.89 m/s, 32.9 deg, 4.2 %). Made good above
+    the calm-water 5 m/s (1.022 x calm; main's default-plant bound is 1.01 x) is the model's known fault (the
+    Gerritsma-Beukelman added resistance, 15 N here, is not enough; docs/plant.md), bounded here."""
     r = hp.head_sea(STRIP, 5.0)
     print(r)
     assert not r['capsized']

@@ -12,7 +12,8 @@ option (STRIP_THEORY) side by side (docs/plant.md, "SI heave and pitch as an opt
   held by a PD, 90 s, dt 0.01 s (as tests/test_waves_on_plant.py): mean u, made good, min u, max |pitch|, % of
   steps with the jet ventilated; for the first seed the mean body-x force balance
   (``surge_terms``: thrust, drag, Coriolis, relative-immersion buoyancy along the pitched hull, the sea's
-  other surge loads term by term); in waves the option also without its Froude-Krylov inertia, for comparison;
+  other surge loads term by term, the added resistance among them); in waves the option also without its
+  Froude-Krylov inertia, and in the head sea without its added resistance (waves.added_resistance), for comparison;
 * a long regular wave (amplitude 0.25 m, T 10 and 6 s, long-crested) head-on and following at the 5 m/s
   throttle: pitch RMS / slope RMS over 60-120 s, their correlation, and the mean u;
 * a craft at rest in a long regular wave (T 4, 6, 10 s, no hull averaging): heave / surface and pitch / slope
@@ -32,7 +33,7 @@ from pwc_sim_ros.physics.craft_parameters import CraftParameters, HeavePitchAdde
 from pwc_sim_ros.physics.identification import (NOMOTO_TARGETS, SURGE_TARGETS, identify_nomoto, identify_surge,
                                                 throttle_for_speed)
 from pwc_sim_ros.physics.plant_model import _VECTOR, PlantModel, _derivative
-from pwc_sim_ros.physics.waves import IrregularWaves, long_wave_loads
+from pwc_sim_ros.physics.waves import IrregularWaves, added_resistance, long_wave_loads
 
 DT = 0.01
 FULL_STEER = math.radians(24.0)
@@ -100,7 +101,7 @@ def calm_water_modes(craft: CraftParameters, speed: float) -> dict:
 
 
 SURGE_TERMS = ('thrust', 'drag', 'coriolis', 'immersion', 'wave_slope', 'wave_damping', 'wave_added_mass',
-               'wave_froude_krylov_inertia')
+               'wave_froude_krylov_inertia', 'wave_added_resistance')
 
 
 def surge_terms(plant: PlantModel, sea: IrregularWaves, t: float) -> dict:
@@ -133,21 +134,25 @@ def surge_terms(plant: PlantModel, sea: IrregularWaves, t: float) -> dict:
             'wave_slope': part(gain=sea.horizontal_gain),
             'wave_damping': part(damping=sea.linear_damping),
             'wave_added_mass': part(added=sea.added_mass),
-            'wave_froude_krylov_inertia': part(fk=sea.froude_krylov) if sea.froude_krylov is not None else 0.0}
+            'wave_froude_krylov_inertia': part(fk=sea.froude_krylov) if sea.froude_krylov is not None else 0.0,
+            'wave_added_resistance': (float(added_resistance(a, kx, sea.omega, nu[:, 0], sea.added_resistance)[0])
+                                      if getattr(sea, 'added_resistance', None) is not None else 0.0)}
 
 
 def head_sea(craft: CraftParameters, peak_period: float, seed: int = 0, duration: float = 90.0,
-             speed: float = 5.0, balance: bool = False) -> dict:
+             speed: float = 5.0, balance: bool = False, with_added_resistance: bool = True) -> dict:
     """Irregular head sea Hs 2 m at the 5 m/s throttle, heading held (tests/test_waves_on_plant.py).
     ``balance``: also the mean of each ``surge_terms`` term over the run [N] ('surge_balance'), their sum and
-    the surge inertia's (M1 times the mean du/dt) for comparison."""
+    the surge inertia's (M1 times the mean du/dt) for comparison. ``with_added_resistance`` False: the sea without
+    the option's added resistance (waves.added_resistance), for comparison."""
     thr = throttle_for_speed(speed, craft)
     heading = math.pi
     sea = IrregularWaves(1, 2.0, peak_period, 0.0, seed=seed,
                          linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
                          lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
                          pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
-                         froude_krylov=craft.wave_froude_krylov_inertia)
+                         froude_krylov=craft.wave_froude_krylov_inertia,
+                         added_resistance=craft.wave_added_resistance if with_added_resistance else None)
     plant = PlantModel(1, craft=craft, disturbances=[sea])
     plant.reset(eta=[0, 0, 0, 0, 0, heading], nu=[speed, 0, 0, 0, 0, 0], throttle=thr)
     u, pitch, vent, surge_force = [], [], 0, []
@@ -188,7 +193,8 @@ def regular_wave_pitch(craft: CraftParameters, period: float, direction: float, 
                          linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
                          lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
                          pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
-                         froude_krylov=craft.wave_froude_krylov_inertia)
+                         froude_krylov=craft.wave_froude_krylov_inertia,
+                         added_resistance=craft.wave_added_resistance)
     amp = np.zeros_like(sea.amplitude)
     amp[sea.peak_index] = amplitude
     sea.amplitude = amp
@@ -225,7 +231,8 @@ def regular_wave_at_rest(craft: CraftParameters, period: float, amplitude: float
                          linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
                          lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
                          pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
-                         froude_krylov=craft.wave_froude_krylov_inertia)
+                         froude_krylov=craft.wave_froude_krylov_inertia,
+                         added_resistance=craft.wave_added_resistance)
     amp = np.zeros_like(sea.amplitude)
     amp[sea.peak_index] = amplitude
     sea.amplitude = amp
@@ -301,10 +308,13 @@ def main(argv=None) -> None:
     seeds = (0,) if args.quick else tuple(int(x) for x in args.seeds.split(','))
     print(f'irregular head sea Hs 2 m, seeds {seeds}, throttle for 5 m/s (calm 5.00 m/s), 90 s; seed 0 with the '
           f'mean body-x force balance [N]')
-    for label, craft in variants(True):
+    wave_rows = variants(True)
+    wave_rows.insert(2, ('strip, no R_aw', wave_rows[1][1]))
+    for label, craft in wave_rows:
         for tp in ((5.0,) if args.quick else (5.0, 7.0)):
             for seed in seeds:
-                r = head_sea(craft, tp, seed=seed, balance=seed == seeds[0])
+                r = head_sea(craft, tp, seed=seed, balance=seed == seeds[0],
+                             with_added_resistance=label != 'strip, no R_aw')
                 print(f"  {label:13s} Tp {tp:.0f} s seed {seed}: mean u {r['mean_u']:.2f}, made good "
                       f"{r['made_good']:.2f} ({r['made_good'] / 5.0:.3f} x calm), min u {r['min_u']:.2f} m/s, max "
                       f"pitch {r['max_pitch_deg']:.1f} deg (4 sigma {r['pitch_4sigma_deg']:.1f}), ventilated "

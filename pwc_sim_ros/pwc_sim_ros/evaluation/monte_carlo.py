@@ -289,6 +289,13 @@ class BatchIrregularWaves(WaveBookkeeping):
             raise ValueError('BatchIrregularWaves: the craft must all have or all lack the Froude-Krylov inertia')
         else:
             self.froude_krylov = tuple(np.array(col, dtype=float) for col in zip(*fk))        # 3 x (n,)
+        ar = [s.added_resistance for s in singles]                         # STRIP_THEORY's added resistance or None
+        if all(t is None for t in ar):
+            self.added_resistance = None
+        elif any(t is None for t in ar):
+            raise ValueError('BatchIrregularWaves: the craft must all have or all lack the added resistance')
+        else:
+            self.added_resistance = tuple(np.array(col, dtype=float) for col in zip(*ar))    # 18 x (n,)
         self.peak_index = np.array([s.peak_index for s in singles], dtype=np.int64)
         self.g, self.length, self.beam, self.hull_averaging = s0.g, s0.length, s0.beam, s0.hull_averaging
         self._reset_crests()

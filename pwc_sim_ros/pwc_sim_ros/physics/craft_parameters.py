@@ -21,7 +21,9 @@ Deviations from the thesis (see docs/plant.md and docs/deviations.md, '## Plant 
   (Faltinsen 2005 sec. 9.2) and a planing pitch stiffness from Savitsky 1964 (planing.py), the last two on the
   motion relative to the water in waves, and in waves the long-wave Froude-Krylov inertia in heave and pitch
   (the displaced water's mass and pitch inertia times the incident acceleration; ``froude_krylov_inertia``,
-  waves.long_wave_loads) (docs/plant.md, "SI heave and pitch as an option").
+  waves.long_wave_loads), and in waves a mean added resistance by Gerritsma & Beukelman's (1972) radiated-energy
+  method from the option's own heave and pitch transfer (``wave_added_resistance``, waves.added_resistance)
+  (docs/plant.md, "SI heave and pitch as an option").
 * Jet steering by the jet's momentum (jet_thrust.py): the nozzle deflects the whole momentum
   flux m_dot v_2, so the side force is m_dot v_2 sin s, while the axial force is
   m_dot (v_2 cos s - u_r) (the inlet's momentum drag m_dot u_r is not deflected).  The thesis
@@ -123,6 +125,11 @@ class CraftParameters:
     #                                      1025 kg/m^3 (added_mass.pwc_displaced_water_inertia(); test_heave_pitch_si
     #                                      checks; the first moment is 1.6e-13 there, LCB = LCG): the long-wave
     #                                      Froude-Krylov inertia in heave and pitch (waves.long_wave_loads)
+    heave_added_mass_first_moment: float = -164.1388611659753   # int x a33 dx [kg m] over the Lewis sections
+    #                                      (infinite frequency, rho 1025 kg/m^3, x from G forward +; added_mass.py's
+    #                                      a33 of the 41 stations, its quadrature; test_added_resistance checks): with
+    #                                      a33(x_T), x_T and Z_wdot the moments of Gerritsma & Beukelman's speed
+    #                                      correction -U da33/dx (waves.added_resistance), STRIP_THEORY only
     # --- restoring eq. 38 / 65-66 ------------------------------------------------------
     gm_transverse: float = 0.625         # GM_T [m], eq. 43/65
     gm_longitudinal: float = 3.47        # GM_L [m], eq. 44/66
@@ -262,6 +269,25 @@ class CraftParameters:
         if not self.strip_theory_heave_pitch:
             return None
         return tuple(float(v) for v in self.froude_krylov_inertia)
+
+    @property
+    def wave_added_resistance(self):
+        """The constants of the mean added resistance in waves (Gerritsma & Beukelman 1972; waves.added_resistance),
+        STRIP_THEORY only, or None (EQ48: main's plant has none). The tuple, in ``waves.ADDED_RESISTANCE_TERMS``'s
+        order: m + Z_wdot [kg], I_yy + M_qdot [kg m^2], m + X_udot [kg], X_udot [kg], Z_wdot [kg], M_qdot [kg m^2],
+        B33 [N s/m], B55 [N m s/rad], rho g A_wp [N/m], m g GM_L [N m/rad], a33(x_T) [kg/m], x_T [m], k_pl [kg],
+        U_0 [m/s], int x a33 dx [kg m], m_w [kg], s_w [kg m], J_w [kg m^2]: the option's own heave and pitch
+        equations (plant_model._derivative) and the sea's excitation of them (long_wave_loads)."""
+        if not self.strip_theory_heave_pitch:
+            return None
+        m_a = self.added_mass
+        mass = self.mass_diagonal
+        m_w, s_w, j_w = self.froude_krylov_inertia
+        return tuple(float(v) for v in (
+            mass[2], mass[4], mass[0], m_a[0], m_a[2], m_a[4], self.heave_damping, self.pitch_damping,
+            self.heave_stiffness, self.pitch_stiffness, self.transom_added_mass, self.transom_position,
+            self.planing_pitch_stiffness, self.planing_onset_speed, self.heave_added_mass_first_moment,
+            m_w, s_w, j_w))
 
     @property
     def wave_added_mass(self) -> tuple:

@@ -113,7 +113,8 @@ class SimulatedCraft:
                                         added_mass=craft.wave_added_mass,
                                         pitch_damping=craft.pitch_damping,
                                         speed_terms=craft.pitch_speed_terms,
-                                        froude_krylov=craft.wave_froude_krylov_inertia)
+                                        froude_krylov=craft.wave_froude_krylov_inertia,
+                                        added_resistance=craft.wave_added_resistance)
         # waves.start_time: the waves join the plant's disturbances at that plant time.
         self.waves_start_time = float(values.get('waves.start_time', 0.0))
         self._waves_pending = self.waves is not None and self.waves_start_time > 0.0

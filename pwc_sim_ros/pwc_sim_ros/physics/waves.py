@@ -334,10 +334,144 @@ def sample_spreading(rng: np.random.Generator, size: int, s: float | None) -> np
     return np.interp(rng.uniform(0.0, 1.0, size), cdf, grid)
 
 
+ADDED_RESISTANCE_TERMS = ('M3', 'M5', 'M1', 'X_udot', 'Z_wdot', 'M_qdot', 'B33', 'B55', 'k_z', 'k_theta',
+                          'a33_T', 'x_T', 'k_pl', 'U_0', 'S_a', 'm_w', 's_w', 'J_w')
+# the order of CraftParameters.wave_added_resistance (units there)
+
+
+def heave_pitch_transfer(kx, omega, u, coeffs) -> tuple:
+    """Complex heave velocity W and pitch rate Q [per m of wave amplitude] of the STRIP_THEORY plant's linear heave
+    and pitch equations in a long wave component, and the water's relative terms v_z, dtheta_w/dt that the plant's
+    heave and pitch damping act against (``added_resistance``).
+
+    kx (n, K) [rad/m], omega (K,) or (n, K) [rad/s], u (n,) body surge speed [m/s]; ``coeffs`` the tuple of
+    ``ADDED_RESISTANCE_TERMS`` (CraftParameters.wave_added_resistance), scalars or (n,) each. Returns (W, Q, v_z,
+    theta_w_rate, omega_e), complex (n, K) but omega_e real, for a component zeta = Re(e^{i arg}), arg = omega_e t
+    + const along the craft's path (omega_e = omega - kx u, the encounter frequency; sway left out).
+
+    The excitation is long_wave_loads' (heave row Z, pitch row M at theta = phi = 0, per unit amplitude, z down):
+    zeta = 1, v_z = -i omega, dtheta_w... with theta_w = -i kx, dtheta_w/dt = kx omega_e (along the path),
+    d^2theta_w/dt^2 = i kx omega_e^2, a_z = omega omega_e (along the path), a_z0 = omega^2, theta_w0'' = i kx omega^2
+    (fixed point, the Froude-Krylov inertia's):
+
+        Z = -k_z + B33 v_z + Z_wdot a_z + a33_T U (v_z - x_T dtheta_w/dt) - X_udot u dtheta_w/dt + m_w a_z0 - s_w theta_w0''
+        M = (k_theta + K_pl) theta_w + B55 dtheta_w/dt + M_qdot theta_w'' - x_T a33_T U (v_z - x_T dtheta_w/dt)
+            + (X_udot - Z_wdot) u v_z + J_w theta_w0'' - s_w a_z0
+
+    and the plant (plant_model._derivative linearised about the straight run at u, theta = 0, U = max(u, 0),
+    K_pl = k_pl max(U^2 - U_0^2, 0)), with s = i omega_e, theta = Q / s and the depth D = (W - u theta) / s:
+
+        (M3 s + B33 + a33_T U + k_z / s) W + (-M1 u - a33_T U x_T - k_z u / s^2) Q = Z
+        ((X_udot - Z_wdot) u - x_T a33_T U) W + (M5 s + B55 + x_T^2 a33_T U + (k_theta + K_pl) / s) Q = M
+
+    (M1, M3, M5 = m + X_udot, m + Z_wdot, I_yy + M_qdot; the heave row's -M1 u q is eq. 51's Coriolis term, the
+    pitch row's (X_udot - Z_wdot) u w the Munk moment, a33_T, x_T the dry transom). Solved by Cramer's rule.
+    tests/test_added_resistance.py checks Z and M against long_wave_loads and the operator against the plant's
+    Jacobian. At omega_e = 0 (a craft at the waves' speed) the components return W = Q = 0 and are left out by
+    ``added_resistance``.
+    """
+    (m3, m5, m1, xu, zw, mq, b33, b55, kz, kth, a33t, xt, kpl, u0, _s_a, m_w, s_w, j_w) = _columns(coeffs)
+    u = np.asarray(u, dtype=float)[:, None]
+    ut = np.maximum(u, 0.0)
+    k_pl = kpl * np.maximum(ut * ut - u0 * u0, 0.0)
+    z, m, vz, th_rate, we = heave_pitch_excitation(kx, omega, u[:, 0], coeffs)
+    moving = np.abs(we) > 1e-9
+    s = 1j * np.where(moving, we, 1.0)
+    h11 = m3 * s + b33 + a33t * ut + kz / s
+    h12 = -m1 * u - a33t * ut * xt - kz * u / (s * s)
+    h21 = (xu - zw) * u - xt * a33t * ut
+    h22 = m5 * s + b55 + xt * xt * a33t * ut + (kth + k_pl) / s
+    det = h11 * h22 - h12 * h21
+    w_amp = np.where(moving, (z * h22 - h12 * m) / det, 0.0)
+    q_amp = np.where(moving, (h11 * m - h21 * z) / det, 0.0)
+    return w_amp, q_amp, vz, th_rate, we
+
+
+def _columns(coeffs) -> list:
+    """ADDED_RESISTANCE_TERMS as floats, or as (n, 1) columns where given per craft."""
+    return [np.asarray(v, dtype=float)[..., None] if np.ndim(v) else float(v) for v in coeffs]
+
+
+def heave_pitch_excitation(kx, omega, u, coeffs) -> tuple:
+    """Complex heave force Z [N] and pitch moment M [N m] per m of wave amplitude that long_wave_loads puts on
+    the STRIP_THEORY craft at theta = phi = 0 (``heave_pitch_transfer``'s equations), with the orbital velocity v_z
+    and the slope's rate along the path dtheta_w/dt [per m] and omega_e; (n, K) each, for u (n,) [m/s]."""
+    (_m3, _m5, _m1, xu, zw, mq, b33, b55, kz, kth, a33t, xt, kpl, u0, _s_a, m_w, s_w, j_w) = _columns(coeffs)
+    u = np.asarray(u, dtype=float)[:, None]
+    ut = np.maximum(u, 0.0)
+    k_pl = kpl * np.maximum(ut * ut - u0 * u0, 0.0)
+    omega = np.broadcast_to(omega, kx.shape)
+    we = omega - kx * u
+    vz = -1j * omega
+    th = -1j * kx
+    th_rate = kx * we
+    th_acc = 1j * kx * we * we
+    az = omega * we
+    az0 = omega * omega
+    th_acc0 = 1j * kx * omega * omega
+    f_t = a33t * ut * (vz - xt * th_rate)
+    z = -kz + b33 * vz + zw * az + f_t - xu * u * th_rate + m_w * az0 - s_w * th_acc0
+    m = ((kth + k_pl) * th + b55 * th_rate + mq * th_acc - xt * f_t + (xu - zw) * u * vz + j_w * th_acc0
+         - s_w * az0)
+    return z, m, vz, th_rate, we
+
+
+def added_resistance(a, kx, omega, u, coeffs) -> np.ndarray:
+    """Mean added resistance in waves [N] along body x, (n,), by Gerritsma & Beukelman's (1972) radiated-energy
+    method on the STRIP_THEORY plant's own heave and pitch transfer (``heave_pitch_transfer``), summed over the
+    sea's components (a spectral sum). a (n, K): the components' (hull-averaged) amplitudes [m]; kx (n, K) [rad/m]
+    along the heading; omega [rad/s]; u (n,) [m/s]; ``coeffs`` as ``heave_pitch_transfer``'s.
+
+    Derivation (Gerritsma & Beukelman 1972, "Analysis of the resistance increase in waves of a fast cargo ship",
+    ISP 19(217); Loukakis & Sclavounos 1978 for the oblique kx = k cos beta). A strip at x radiates, per
+    encounter period T_e = 2 pi / omega_e, the energy int_0^Te b33'(x) V(x, t)^2 dt = (pi / omega_e) b33'(x)
+    |V(x)|^2, V the strip's vertical velocity relative to the water, b33' = b33 - U da33/dx its speed-corrected
+    sectional damping. That energy is the work of the added resistance over the distance the craft advances
+    relative to the waves' crests in one encounter period, one wave length lambda = 2 pi / k (head sea: (c + U)
+    T_e = lambda). So R_aw = -(k cos beta / (2 omega_e)) int b33'(x) |V(x)|^2 dx, and as a body-x force
+
+        X_aw = (kx / (2 omega_e)) int b33'(x) |V(x)|^2 dx        (head sea: kx < 0 < omega_e, X_aw < 0)
+
+    per unit amplitude squared; for the sea, X = sum_i a_i^2 X_aw,i = sum_i 2 S(omega_i) d omega X_aw,i / zeta_a^2
+    (the components are independent: the mean of the product of two components of different frequency is 0). In
+    the plant's long-wave, rigid-hull form V(x) = w_r - x q_r with the relative heave velocity w_r = W - v_z and
+    pitch rate q_r = Q - dtheta_w/dt on which the plant's B33 and B55 act, and
+
+        int b33' |V|^2 dx = B0 |w_r|^2 - 2 B1 Re(w_r conj(q_r)) + B2 |q_r|^2,   Bn = int x^n b33'(x) dx:
+        B0 = B33 + U a33(x_T),  B1 = U (x_T a33(x_T) + Z_wdot),  B2 = B55 + U (x_T^2 a33(x_T) + 2 int x a33 dx)
+
+    (int -U x^n da33/dx dx by parts from the transom x_T, where a33 = a33(x_T), to the bow, where it is 0; the
+    zero-speed int x b33 dx is the plant's 0, B33 and B55 the plant's constants, Z_wdot = int a33 dx). The form is
+    positive definite at every U (B0 B2 - B1^2 > 0: tested), so X_aw opposes the craft's motion through the
+    waves when it meets them (kx / omega_e < 0: head and bow seas, and a craft overtaking following waves) and
+    pushes along with waves that overtake it; it is zero in calm water, zero at zero wave height and scales as the
+    amplitudes squared (Hs^2). A mean (second-order) force: held over the step as the sea's other loads, applied
+    at G along body x. Left out: the frequency dependence of b33 (the plant's B33, B55 are the zero-speed values
+    at the natural frequencies), the diffraction part of the drift force (Gerritsma-Beukelman's radiation part
+    alone: the short-wave reflection, Faltinsen et al. 1980, matters for lambda / L below about 0.5, which the hull
+    averaging's sinc removes in the excitation), the Smith decay of the orbital velocity, sway and roll, and any
+    planing-specific mechanism (docs/plant.md).
+    """
+    b33, b55, a33t, xt, zw, s_a = (np.asarray(coeffs[i], dtype=float) for i in (6, 7, 10, 11, 4, 14))
+    w_amp, q_amp, vz, th_rate, we = heave_pitch_transfer(kx, omega, u, coeffs)
+    ut = np.maximum(np.asarray(u, dtype=float), 0.0)
+    b0 = b33 + ut * a33t
+    b1 = ut * (xt * a33t + zw)
+    b2 = b55 + ut * (xt * xt * a33t + 2.0 * s_a)
+    wr = w_amp - vz
+    qr = q_amp - th_rate
+    moving = np.abs(we) > 1e-9
+    ratio = np.where(moving, kx / (2.0 * np.where(moving, we, 1.0)), 0.0)
+    energy = (b0[..., None] * np.abs(wr) ** 2 - 2.0 * b1[..., None] * np.real(wr * np.conj(qr))
+              + b2[..., None] * np.abs(qr) ** 2) if np.ndim(b0) else (
+        b0 * np.abs(wr) ** 2 - 2.0 * b1 * np.real(wr * np.conj(qr)) + b2 * np.abs(qr) ** 2)
+    return np.sum(a * a * ratio * energy, axis=1)
+
+
 def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_stiffness,
                     pitch_stiffness, horizontal_gain, linear_damping, lateral_force_depth=0.0,
                     added_mass=(0.0, 0.0, 0.0, 0.0), pitch_damping=0.0, craft_velocity=None,
-                    speed_terms=None, froude_krylov=None) -> np.ndarray:
+                    speed_terms=None, froude_krylov=None, added_resistance_terms=None) -> np.ndarray:
     """Body-frame generalised force (n, 6) of an irregular sea on a short craft [N, N m].
 
     a, kx, ky, arg: (n, K) hull-averaged amplitudes [m], wave-number components along
@@ -437,6 +571,11 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     resonances (6.0, 4.1 rad/s at rest) but stay below eq. 48's (11.9, 7.9), and the option's craft rides the
     sea so closely that its small relative motion decides the mean surge force (docs/plant.md). EQ48 (None)
     keeps main's sea bit-identical.
+
+    ``added_resistance_terms`` (ADDED_RESISTANCE_TERMS, scalars or (n,) each; CraftParameters.wave_added_resistance,
+    STRIP_THEORY only) or None: adds the mean added resistance in waves to X, ``added_resistance`` (Gerritsma &
+    Beukelman 1972 on the option's own heave and pitch transfer, summed over the components a; ``craft_velocity``
+    required). None (EQ48) adds nothing.
     """
     c, s = np.cos(arg), np.sin(arg)
     zeta = np.sum(a * c, axis=1)
@@ -492,6 +631,9 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
         tau[:, 1] += gy
         tau[:, 2] += gz
         tau[:, 4] += j_w * slope_x_accel0 - s_w * az0
+    if added_resistance_terms is not None:
+        tau[:, 0] += added_resistance(a, kx, omega, np.asarray(craft_velocity, dtype=float)[:, 0],
+                                      added_resistance_terms)
     return tau
 
 
@@ -542,8 +684,10 @@ class IrregularWaves(_WaveBase):
     (X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]) and ``pitch_damping``
     [N m s/rad] default to CraftParameters'; so do ``speed_terms`` (the dry-transom and planing
     terms of the STRIP_THEORY option, None with the default EQ48; pass None or a tuple to override)
-    and ``froude_krylov`` (the option's heave and pitch Froude-Krylov inertia, None with EQ48; likewise).
-    No second-order drift force.
+    and ``froude_krylov`` (the option's heave and pitch Froude-Krylov inertia, None with EQ48; likewise) and
+    ``added_resistance`` (the option's mean added resistance in waves by Gerritsma & Beukelman 1972,
+    ``added_resistance``; CraftParameters.wave_added_resistance, None with EQ48; likewise). With EQ48 no
+    second-order drift force.
 
     Phase and hits: r is the phase of the peak component at the craft, so r = 0
     when one of its crests passes the CG; r runs forward in time whatever the
@@ -561,7 +705,7 @@ class IrregularWaves(_WaveBase):
                  horizontal_coefficient: float = 1.0, hull_averaging: bool = True,
                  linear_damping=None, lateral_force_depth: float | None = None,
                  added_mass=None, pitch_damping: float | None = None, speed_terms=False,
-                 froude_krylov=False):
+                 froude_krylov=False, added_resistance=False):
         super().__init__(n, height, peak_period, direction)
         if peak_period <= 0.0:
             raise ValueError('peak period must be positive')
@@ -599,6 +743,10 @@ class IrregularWaves(_WaveBase):
             froude_krylov = CraftParameters().wave_froude_krylov_inertia
         self.froude_krylov = None if froude_krylov is None else tuple(float(v) for v in froude_krylov)
         #                  (rho int S dx [kg], rho int x S dx [kg m], rho int x^2 S dx [kg m^2]) or None
+        if added_resistance is False:
+            added_resistance = CraftParameters().wave_added_resistance
+        self.added_resistance = None if added_resistance is None else tuple(float(v) for v in added_resistance)
+        #                  ADDED_RESISTANCE_TERMS (CraftParameters.wave_added_resistance) or None (added_resistance)
 
         rng = np.random.default_rng(seed)
         k_n = int(n_components)
@@ -661,7 +809,8 @@ def irregular_sea_update(w, t: float, eta: np.ndarray, nu: np.ndarray) -> np.nda
                  * np.sinc(ky * (w.beam / (2.0 * math.pi))))
     tau = long_wave_loads(a, kx, ky, w.omega, arg, eta[:, 3], eta[:, 4], w.heave_stiffness, w.roll_stiffness,
                           w.pitch_stiffness, w.horizontal_gain, w.linear_damping, w.lateral_force_depth,
-                          w.added_mass, w.pitch_damping, nu[:, :2], w.speed_terms, w.froude_krylov)
+                          w.added_mass, w.pitch_damping, nu[:, :2], w.speed_terms, w.froude_krylov,
+                          getattr(w, 'added_resistance', None))
 
     # encounter phase of the peak component, and hits (crest passing the CG)
     gamma = wrap_angle(w.direction - psi)
