@@ -350,11 +350,12 @@ def heave_pitch_transfer(kx, omega, u, coeffs) -> tuple:
     + const along the craft's path (omega_e = omega - kx u, the encounter frequency; sway left out).
 
     The excitation is long_wave_loads' (heave row Z, pitch row M at theta = phi = 0, per unit amplitude, z down):
-    zeta = 1, v_z = -i omega, dtheta_w... with theta_w = -i kx, dtheta_w/dt = kx omega_e (along the path),
+    zeta = 1, v_z = -i omega, theta_w = -i kx, dtheta_w/dt = kx omega_e (along the path),
     d^2theta_w/dt^2 = i kx omega_e^2, a_z = omega omega_e (along the path), a_z0 = omega^2, theta_w0'' = i kx omega^2
     (fixed point, the Froude-Krylov inertia's):
 
-        Z = -k_z + B33 v_z + Z_wdot a_z + a33_T U (v_z - x_T dtheta_w/dt) - X_udot u dtheta_w/dt + m_w a_z0 - s_w theta_w0''
+        Z = -k_z + B33 v_z + Z_wdot a_z + a33_T U (v_z - x_T dtheta_w/dt) - X_udot u dtheta_w/dt
+            + m_w a_z0 - s_w theta_w0''
         M = (k_theta + K_pl) theta_w + B55 dtheta_w/dt + M_qdot theta_w'' - x_T a33_T U (v_z - x_T dtheta_w/dt)
             + (X_udot - Z_wdot) u v_z + J_w theta_w0'' - s_w a_z0
 
