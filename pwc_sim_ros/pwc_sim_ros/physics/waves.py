@@ -371,21 +371,7 @@ def heave_pitch_transfer(kx, omega, u, coeffs) -> tuple:
     Jacobian. At omega_e = 0 (a craft at the waves' speed) the components return W = Q = 0 and are left out by
     ``added_resistance``.
     """
-    (m3, m5, m1, xu, zw, mq, b33, b55, kz, kth, a33t, xt, kpl, u0, _s_a, m_w, s_w, j_w) = _columns(coeffs)
-    u = np.asarray(u, dtype=float)[:, None]
-    ut = np.maximum(u, 0.0)
-    k_pl = kpl * np.maximum(ut * ut - u0 * u0, 0.0)
-    z, m, vz, th_rate, we = heave_pitch_excitation(kx, omega, u[:, 0], coeffs)
-    moving = np.abs(we) > 1e-9
-    s = 1j * np.where(moving, we, 1.0)
-    h11 = m3 * s + b33 + a33t * ut + kz / s
-    h12 = -m1 * u - a33t * ut * xt - kz * u / (s * s)
-    h21 = (xu - zw) * u - xt * a33t * ut
-    h22 = m5 * s + b55 + xt * xt * a33t * ut + (kth + k_pl) / s
-    det = h11 * h22 - h12 * h21
-    w_amp = np.where(moving, (z * h22 - h12 * m) / det, 0.0)
-    q_amp = np.where(moving, (h11 * m - h21 * z) / det, 0.0)
-    return w_amp, q_amp, vz, th_rate, we
+    return _transfer(kx, omega, u, coeffs)[:5]
 
 
 def _columns(coeffs) -> list:
@@ -397,24 +383,37 @@ def heave_pitch_excitation(kx, omega, u, coeffs) -> tuple:
     """Complex heave force Z [N] and pitch moment M [N m] per m of wave amplitude that long_wave_loads puts on
     the STRIP_THEORY craft at theta = phi = 0 (``heave_pitch_transfer``'s equations), with the orbital velocity v_z
     and the slope's rate along the path dtheta_w/dt [per m] and omega_e; (n, K) each, for u (n,) [m/s]."""
-    (_m3, _m5, _m1, xu, zw, mq, b33, b55, kz, kth, a33t, xt, kpl, u0, _s_a, m_w, s_w, j_w) = _columns(coeffs)
+    out = _transfer(kx, omega, u, coeffs)
+    return out[5], out[6], out[2], out[3], out[4]
+
+
+def _transfer(kx, omega, u, coeffs) -> tuple:
+    """(W, Q, v_z, dtheta_w/dt, omega_e, Z, M, U) of ``heave_pitch_transfer`` and ``heave_pitch_excitation``."""
+    (m3, m5, m1, xu, zw, mq, b33, b55, kz, kth, a33t, xt, kpl, u0, _s_a, m_w, s_w, j_w) = _columns(coeffs)
     u = np.asarray(u, dtype=float)[:, None]
     ut = np.maximum(u, 0.0)
     k_pl = kpl * np.maximum(ut * ut - u0 * u0, 0.0)
-    omega = np.broadcast_to(omega, kx.shape)
-    we = omega - kx * u
-    vz = -1j * omega
-    th = -1j * kx
-    th_rate = kx * we
-    th_acc = 1j * kx * we * we
-    az = omega * we
-    az0 = omega * omega
-    th_acc0 = 1j * kx * omega * omega
+    we = omega - kx * u                                  # (n, K)
+    moving = np.abs(we) > 1e-9
+    still = not moving.all()
+    inv_s = -1j / (np.where(moving, we, 1.0) if still else we)      # 1 / (i omega_e)
+    vz = -1j * omega                                     # orbital velocity (down), fixed point
+    th_rate = kx * we                                    # slope's rate along the path
     f_t = a33t * ut * (vz - xt * th_rate)
-    z = -kz + b33 * vz + zw * az + f_t - xu * u * th_rate + m_w * az0 - s_w * th_acc0
-    m = ((kth + k_pl) * th + b55 * th_rate + mq * th_acc - xt * f_t + (xu - zw) * u * vz + j_w * th_acc0
-         - s_w * az0)
-    return z, m, vz, th_rate, we
+    z = (-kz + b33 * vz + (zw * we + m_w * omega) * omega + f_t - xu * u * th_rate
+         - s_w * 1j * kx * omega * omega)
+    m = ((-1j * (kth + k_pl) + b55 * we + 1j * (mq * we * we + j_w * omega * omega)) * kx - xt * f_t
+         + (xu - zw) * u * vz - s_w * omega * omega)
+    h11 = m3 / inv_s + b33 + a33t * ut + kz * inv_s
+    h12 = -m1 * u - a33t * ut * xt - kz * u * inv_s * inv_s
+    h21 = (xu - zw) * u - xt * a33t * ut
+    h22 = m5 / inv_s + b55 + xt * xt * a33t * ut + (kth + k_pl) * inv_s
+    det = h11 * h22 - h12 * h21
+    w_amp = (z * h22 - h12 * m) / det
+    q_amp = (h11 * m - h21 * z) / det
+    if still:
+        w_amp, q_amp = np.where(moving, w_amp, 0.0), np.where(moving, q_amp, 0.0)
+    return w_amp, q_amp, vz, th_rate, we, z, m, ut[:, 0]
 
 
 def added_resistance(a, kx, omega, u, coeffs) -> np.ndarray:
@@ -453,19 +452,19 @@ def added_resistance(a, kx, omega, u, coeffs) -> np.ndarray:
     averaging's sinc removes in the excitation), the Smith decay of the orbital velocity, sway and roll, and any
     planing-specific mechanism (docs/plant.md).
     """
-    b33, b55, a33t, xt, zw, s_a = (np.asarray(coeffs[i], dtype=float) for i in (6, 7, 10, 11, 4, 14))
-    w_amp, q_amp, vz, th_rate, we = heave_pitch_transfer(kx, omega, u, coeffs)
-    ut = np.maximum(np.asarray(u, dtype=float), 0.0)
-    b0 = b33 + ut * a33t
-    b1 = ut * (xt * a33t + zw)
-    b2 = b55 + ut * (xt * xt * a33t + 2.0 * s_a)
+    b33, b55, zw, a33t, xt, s_a = (np.asarray(coeffs[i], dtype=float)[..., None] if np.ndim(coeffs[i])
+                                   else float(coeffs[i]) for i in (6, 7, 4, 10, 11, 14))
+    w_amp, q_amp, vz, th_rate, we, _z, _m, ut = _transfer(kx, omega, u, coeffs)
+    ut = ut[:, None]
     wr = w_amp - vz
     qr = q_amp - th_rate
     moving = np.abs(we) > 1e-9
-    ratio = np.where(moving, kx / (2.0 * np.where(moving, we, 1.0)), 0.0)
-    energy = (b0[..., None] * np.abs(wr) ** 2 - 2.0 * b1[..., None] * np.real(wr * np.conj(qr))
-              + b2[..., None] * np.abs(qr) ** 2) if np.ndim(b0) else (
-        b0 * np.abs(wr) ** 2 - 2.0 * b1 * np.real(wr * np.conj(qr)) + b2 * np.abs(qr) ** 2)
+    ratio = kx / (2.0 * we) if moving.all() else np.where(moving, kx / (2.0 * np.where(moving, we, 1.0)), 0.0)
+    wr2 = wr.real * wr.real + wr.imag * wr.imag
+    qr2 = qr.real * qr.real + qr.imag * qr.imag
+    cross = wr.real * qr.real + wr.imag * qr.imag                   # Re(w_r conj(q_r))
+    energy = ((b33 + ut * a33t) * wr2 - 2.0 * ut * (xt * a33t + zw) * cross
+              + (b55 + ut * (xt * xt * a33t + 2.0 * s_a)) * qr2)     # B0 |w_r|^2 - 2 B1 Re(..) + B2 |q_r|^2
     return np.sum(a * a * ratio * energy, axis=1)
 
 
