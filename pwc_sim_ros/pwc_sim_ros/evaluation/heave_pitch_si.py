@@ -33,7 +33,7 @@ from pwc_sim_ros.physics.craft_parameters import CraftParameters, HeavePitchAdde
 from pwc_sim_ros.physics.identification import (NOMOTO_TARGETS, SURGE_TARGETS, identify_nomoto, identify_surge,
                                                 throttle_for_speed)
 from pwc_sim_ros.physics.plant_model import _VECTOR, PlantModel, _derivative
-from pwc_sim_ros.physics.waves import IrregularWaves, added_resistance, long_wave_loads
+from pwc_sim_ros.physics.waves import IrregularWaves, added_resistance, craft_sea_terms, long_wave_loads
 
 DT = 0.01
 FULL_STEER = math.radians(24.0)
@@ -148,11 +148,8 @@ def head_sea(craft: CraftParameters, peak_period: float, seed: int = 0, duration
     thr = throttle_for_speed(speed, craft)
     heading = math.pi
     sea = IrregularWaves(1, 2.0, peak_period, 0.0, seed=seed,
-                         linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
-                         lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
-                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
-                         froude_krylov=craft.wave_froude_krylov_inertia,
-                         added_resistance=craft.wave_added_resistance if with_added_resistance else None)
+                         **dict(craft_sea_terms(craft),
+                                added_resistance=craft.wave_added_resistance if with_added_resistance else None))
     plant = PlantModel(1, craft=craft, disturbances=[sea])
     plant.reset(eta=[0, 0, 0, 0, 0, heading], nu=[speed, 0, 0, 0, 0, 0], throttle=thr)
     u, pitch, vent, surge_force = [], [], 0, []
@@ -190,11 +187,7 @@ def regular_wave_pitch(craft: CraftParameters, period: float, direction: float, 
     """Pitch against the wave's slope in a long-crested regular wave (the peak component of an
     IrregularWaves sea, as tests/test_waves_on_plant.regular_wave); the craft heads North."""
     sea = IrregularWaves(1, 2.0 * amplitude, period, direction, spreading_s=None, seed=2,
-                         linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
-                         lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
-                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
-                         froude_krylov=craft.wave_froude_krylov_inertia,
-                         added_resistance=craft.wave_added_resistance)
+                         **craft_sea_terms(craft))
     amp = np.zeros_like(sea.amplitude)
     amp[sea.peak_index] = amplitude
     sea.amplitude = amp
@@ -228,11 +221,7 @@ def regular_wave_at_rest(craft: CraftParameters, period: float, amplitude: float
     A = Z_wdot (M_qdot), M_RB = m (I_yy) and F the Froude-Krylov inertia m_w (J_w; 0 without it): 1 for a
     craft that rides the wave, which it does in heave when F = m."""
     sea = IrregularWaves(1, 2.0 * amplitude, period, direction, spreading_s=None, seed=2, hull_averaging=False,
-                         linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
-                         lateral_force_depth=craft.lateral_force_depth, added_mass=craft.wave_added_mass,
-                         pitch_damping=craft.pitch_damping, speed_terms=craft.pitch_speed_terms,
-                         froude_krylov=craft.wave_froude_krylov_inertia,
-                         added_resistance=craft.wave_added_resistance)
+                         **craft_sea_terms(craft))
     amp = np.zeros_like(sea.amplitude)
     amp[sea.peak_index] = amplitude
     sea.amplitude = amp

@@ -22,7 +22,7 @@ from pwc_sim_ros.physics.actuators import ActuatorParameters
 from pwc_sim_ros.physics.craft_parameters import CraftParameters
 from pwc_sim_ros.physics.current_force import CurrentForce
 from pwc_sim_ros.physics.plant_model import PlantModel
-from pwc_sim_ros.physics.waves import IrregularWaves, PulseScaling, PulseWaves
+from pwc_sim_ros.physics.waves import IrregularWaves, PulseScaling, PulseWaves, craft_sea_terms
 
 
 class WaveModel(str, Enum):
@@ -107,14 +107,7 @@ class SimulatedCraft:
             s = values['waves.spreading_s']
             self.waves = IrregularWaves(1, values['waves.height'], values['waves.period'], beta_ned,
                                         spreading_s=s if s > 0 else None, seed=values['waves.seed'],
-                                        linear_damping=(craft.surge_damping_linear, craft.sway_damping_linear,
-                                                        craft.heave_damping),
-                                        lateral_force_depth=craft.lateral_force_depth,
-                                        added_mass=craft.wave_added_mass,
-                                        pitch_damping=craft.pitch_damping,
-                                        speed_terms=craft.pitch_speed_terms,
-                                        froude_krylov=craft.wave_froude_krylov_inertia,
-                                        added_resistance=craft.wave_added_resistance)
+                                        **craft_sea_terms(craft))
         # waves.start_time: the waves join the plant's disturbances at that plant time.
         self.waves_start_time = float(values.get('waves.start_time', 0.0))
         self._waves_pending = self.waves is not None and self.waves_start_time > 0.0

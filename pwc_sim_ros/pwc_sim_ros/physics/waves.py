@@ -637,6 +637,21 @@ def long_wave_loads(a, kx, ky, omega, arg, phi, theta, heave_stiffness, roll_sti
     return tau
 
 
+def craft_sea_terms(craft: CraftParameters) -> dict:
+    """The keyword arguments of IrregularWaves that carry a craft's hull constants, from ``craft``: the
+    linear damping (X_u, Y_v, the heave damping) and lateral force depth of the relative-velocity terms, the
+    added mass and pitch damping of the relative-acceleration terms, and the STRIP_THEORY option's speed
+    terms, Froude-Krylov inertia and added resistance (None with EQ48). The one place that maps a
+    CraftParameters onto the sea (IrregularWaves' defaults are craft_sea_terms(CraftParameters()))."""
+    return {'linear_damping': (craft.surge_damping_linear, craft.sway_damping_linear, craft.heave_damping),
+            'lateral_force_depth': craft.lateral_force_depth,
+            'added_mass': craft.wave_added_mass,
+            'pitch_damping': craft.pitch_damping,
+            'speed_terms': craft.pitch_speed_terms,
+            'froude_krylov': craft.wave_froude_krylov_inertia,
+            'added_resistance': craft.wave_added_resistance}
+
+
 class IrregularWaves(_WaveBase):
     """Irregular short-crested sea: seeded random-phase superposition (thesis sec. 7.3.1, 8).
 
@@ -722,29 +737,29 @@ class IrregularWaves(_WaveBase):
         self.length = float(length)
         self.beam = float(beam)
         self.hull_averaging = bool(hull_averaging)
+        default = craft_sea_terms(CraftParameters())
         if linear_damping is None:
-            c = CraftParameters()
-            linear_damping = (c.surge_damping_linear, c.sway_damping_linear, c.heave_damping)
+            linear_damping = default['linear_damping']
         self.linear_damping = np.array(linear_damping, dtype=float)      # (3,) [N s/m]
         if lateral_force_depth is None:
-            lateral_force_depth = CraftParameters().lateral_force_depth
+            lateral_force_depth = default['lateral_force_depth']
         self.lateral_force_depth = float(lateral_force_depth)            # z_h [m] below G
         if added_mass is None:
-            added_mass = CraftParameters().wave_added_mass
+            added_mass = default['added_mass']
         self.added_mass = np.array(added_mass, dtype=float)              # X_udot, Y_vdot, Z_wdot [kg], M_qdot [kg m^2]
         if pitch_damping is None:
-            pitch_damping = CraftParameters().pitch_damping
+            pitch_damping = default['pitch_damping']
         self.pitch_damping = float(pitch_damping)                        # [N m s/rad]
         if speed_terms is False:
-            speed_terms = CraftParameters().pitch_speed_terms
+            speed_terms = default['speed_terms']
         self.speed_terms = None if speed_terms is None else tuple(float(v) for v in speed_terms)
         #                  (a33(x_T) [kg/m], x_T [m], k_pl [kg], U_0 [m/s]) or None (long_wave_loads)
         if froude_krylov is False:
-            froude_krylov = CraftParameters().wave_froude_krylov_inertia
+            froude_krylov = default['froude_krylov']
         self.froude_krylov = None if froude_krylov is None else tuple(float(v) for v in froude_krylov)
         #                  (rho int S dx [kg], rho int x S dx [kg m], rho int x^2 S dx [kg m^2]) or None
         if added_resistance is False:
-            added_resistance = CraftParameters().wave_added_resistance
+            added_resistance = default['added_resistance']
         self.added_resistance = None if added_resistance is None else tuple(float(v) for v in added_resistance)
         #                  ADDED_RESISTANCE_TERMS (CraftParameters.wave_added_resistance) or None (added_resistance)
 
