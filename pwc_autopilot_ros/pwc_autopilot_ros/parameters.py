@@ -457,9 +457,9 @@ _ESTIMATOR_ROWS: Dict[str, _Row] = {
                            1000.0),
     'max_angular_rate': (None, 'IMU sample out of range above this (Ellipse2 range 450 deg/s)', 'rad/s', 0.5,
                          50.0),
-    'max_tilt': (None, 'up axis further than this from the vertical: not riding the surface (capsize, broach, '
-                 'airborne); sample rejected as imu_off_surface and the window restarted (steepest wave slope '
-                 '30 deg, the hull\'s GZ peaks at 32 deg)', 'rad', 0.35, 1.4),
+    'max_tilt': (None, 'up axis further than this from the vertical: not riding the surface (capsize, broach); '
+                 'counted as imu_off_surface, its slopes dropped, its heave kept (steepest wave slope 30 deg, the '
+                 'hull\'s GZ peaks at 32 deg)', 'rad', 0.35, 1.4),
     'off_surface_margin': (None, 'slopes also dropped this long before and after a sample past max_tilt (the '
                            'heel\'s build-up and decay: the roll natural period 1.26 s)', 's', 0.0, 10.0),
     'g': (None, 'gravity', 'm/s^2', 9.7, 9.9),

@@ -213,8 +213,8 @@ class SeaEstimatorParams:
     max_specific_force: float = 156.9    # max_specific_force: out-of-range IMU sample above this [m/s^2] (16 g)
     max_angular_rate: float = 7.85       # max_angular_rate: out-of-range IMU sample above this [rad/s] (450 deg/s)
     max_tilt: float = 0.7854             # max_tilt: up axis further than this from the vertical: the craft is not
-    #                                      riding the surface (capsizing, broaching, airborne); the sample is rejected
-    #                                      and the window restarted [rad] (45 deg: the steepest wave's slope is 30 deg,
+    #                                      riding the surface (capsizing, broaching): counted as imu_off_surface, its
+    #                                      slopes dropped, its heave kept [rad] (45 deg: the steepest wave's slope is 30 deg,
     #                                      Stokes' 120 deg limiting crest; the hull's GZ peaks at 32 deg,
     #                                      python -m pwc_sim_ros.hydrostatics), [0.35, 1.4]
     off_surface_margin: float = 1.3      # off_surface_margin: slopes also dropped this long before and after a sample
