@@ -14,6 +14,7 @@
       analysis_rate: 5.0  # [Hz]
       low_cut: 0.04  # [Hz]
       high_cut: 1.0  # [Hz]
+      height_sigma_max_lag: 0.5
       heave_natural_frequency: 6.033  # [rad/s]
       heave_damping_ratio: 0.2206
       heave_wave_inertia_ratio: 1.0

@@ -13,8 +13,9 @@ import pytest
 from pwc_msgs_py.frames import quaternion_from_euler, wrap_angle
 
 from pwc_autopilot_ros.sea.estimator import (SeaEstimatorParams, SeaStateEstimator, doppler_roots,
-                                             map_to_true_frequency, munk_coefficient, pitch_response,
-                                             roll_response)
+                                             heave_response, height_degrees_of_freedom, map_to_true_frequency,
+                                             munk_coefficient, peak_jackknife_sigma, young_peak,
+                                             pitch_response, roll_response)
 
 G = 9.81
 RATE = 50.0
@@ -109,6 +110,76 @@ def test_doppler_roots_invert_the_encounter_frequency():
         assert any(abs(r - w) < 1e-9 for r in roots)
         mapped = [map_to_true_frequency(np.array([we]), u, 1, s)[0] for _, s in doppler_roots(we, u)]
         assert any(abs(m - w) < 1e-9 for m in mapped)
+
+
+def gaussian_records(encounter_period, bandwidth, n, fs=5.0, count=200, seed=7):
+    """``count`` records of n samples at ``fs`` [Hz] of a Gaussian process whose spectrum is Gaussian-shaped
+    about 1 / ``encounter_period`` with equivalent bandwidth ``bandwidth`` [Hz]: complex normal Fourier
+    coefficients (Rayleigh amplitudes, uniform phases) over a 4 n periodic record, its first n samples."""
+    rng = np.random.default_rng(seed)
+    f = np.fft.rfftfreq(4 * n, 1.0 / fs)
+    spectrum = np.exp(-0.5 * ((f - 1.0 / encounter_period) / (bandwidth / math.sqrt(2.0 * math.pi))) ** 2)
+    for _ in range(count):
+        c = (rng.standard_normal(len(f)) + 1j * rng.standard_normal(len(f))) * np.sqrt(spectrum)
+        yield np.fft.irfft(c)[:n]
+
+
+@pytest.mark.parametrize('encounter_period, bandwidth', [(6.0, 0.08), (13.0, 0.008)])
+def test_hs_sigma_counts_the_independent_samples_the_record_holds(encounter_period, bandwidth):
+    """Gaussian heave records of 80 s at 5 Hz (the estimator's Hs record) with a Gaussian-shaped spectrum of
+    equivalent bandwidth ``bandwidth`` [Hz]: a broad head-sea-like one, and a narrow one as a craft meets
+    riding with the wave groups in a following sea. height_degrees_of_freedom's nu must give the scatter of
+    the record's mean square over 200 records, 2 / nu = Var(m0) / m0^2, to within a factor 0.6-1.8 in both
+    (so the published Hs sigma, 0.5 sqrt(2 / nu) of Hs, is honest), and a narrow record far fewer samples."""
+    fs, n = 5.0, 400
+    m0, nu = [], []
+    for x in gaussian_records(encounter_period, bandwidth, n, fs):
+        m0.append(np.var(x))
+        nu.append(height_degrees_of_freedom(x, SeaEstimatorParams().height_sigma_max_lag))
+    scatter = np.var(m0) / np.mean(m0) ** 2
+    assert 0.6 < np.mean(2.0 / np.asarray(nu)) / scatter < 1.8
+    expected = 2.0 * (n / fs) * bandwidth                     # 2 T B_eff, Bendat & Piersol's mean-square estimate
+    assert 0.4 * expected < np.median(nu) < 2.5 * max(expected, 2.0)
+
+
+@pytest.mark.parametrize('encounter_period, bandwidth', [(6.0, 0.05), (2.5, 0.1)])
+def test_period_sigma_s_jackknife_gives_the_peak_s_scatter_over_records(encounter_period, bandwidth):
+    """Gaussian heave records of 100 s at 5 Hz with a Gaussian-shaped spectrum, read with the estimator's
+    Welch set-up (40 s Hann segments, half overlapping, nfft 4 nperseg): the jackknife of Young's peak over the
+    segments must give, as an rms over 200 records, the scatter of that peak from record to record within a
+    factor 0.6-1.6 (the period's sigma then says how far a short record of a real sea moves its peak)."""
+    from scipy import signal
+    fs, n, nper = 5.0, 500, 200
+    kw = dict(fs=fs, nperseg=nper, noverlap=nper // 2, nfft=4 * nper, window='hann', detrend='linear')
+    peaks, sigmas = [], []
+    for x in gaussian_records(encounter_period, bandwidth, n, fs, seed=3):
+        fs_, _, seg = signal.spectrogram(x, **kw, scaling='density', mode='psd')
+        band = (fs_ >= 0.04) & (fs_ <= 1.0)
+        w = 2.0 * math.pi * fs_[band]
+        peaks.append(young_peak(w, seg[band].mean(axis=1)))
+        sigmas.append(peak_jackknife_sigma(w, seg[band].T))
+    assert 0.6 < math.sqrt(np.mean(np.square(sigmas))) / np.std(peaks) < 1.6
+    assert peak_jackknife_sigma(w, seg[band][:, :1].T) == 0.0        # one segment: nothing to jackknife
+
+
+def test_a_craft_the_sea_carries_whole_heaves_with_the_surface_and_reads_its_height():
+    """heave_response at heave_wave_inertia_ratio 1 (the SI plant: the sea supplies the added mass's and the
+    Froude-Krylov inertia and the damping acts on the relative velocity) is 1 at every frequency: there is no
+    resonance to undo. At ratio 0 (the sea's force on the hull alone) the same craft amplifies the wave by
+    1 / (2 zeta) at resonance. With the shipped craft constants a surface-following record reads the same Hs
+    as the stiff ideal craft of the other tests."""
+    d = SeaEstimatorParams()
+    w = np.linspace(0.05, 3.0 * d.heave_natural_frequency, 400)
+    h1 = heave_response(w, d.heave_natural_frequency, d.heave_damping_ratio, 1.0)
+    assert np.max(np.abs(h1 - 1.0)) < 1e-12
+    h0 = heave_response(d.heave_natural_frequency, d.heave_natural_frequency, d.heave_damping_ratio, 0.0)
+    assert abs(h0) == pytest.approx(1.0 / (2.0 * d.heave_damping_ratio), rel=1e-9)
+    assert d.heave_wave_inertia_ratio == pytest.approx(1.0, abs=1e-3)
+    hs, tp, heading, speed = 1.2, 6.5, 0.0, 5.0
+    rec = surface_record(jonswap_components(hs, tp, math.pi), speed, heading)
+    stiff, t_end = run(rec, speed, heading)
+    shipped, _ = run(rec, speed, heading, params=SeaEstimatorParams(attitude_correction=False))
+    assert shipped.current(t_end).wave_height == pytest.approx(stiff.current(t_end).wave_height, rel=0.02)
 
 
 @pytest.mark.parametrize('name, gamma_deg', [('head', 180.0), ('beam', 90.0), ('quartering', 45.0)])

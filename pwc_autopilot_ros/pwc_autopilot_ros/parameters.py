@@ -382,6 +382,8 @@ _ESTIMATOR_ROWS: Dict[str, _Row] = {
     'low_cut': (None, 'lowest encounter frequency integrated (accelerometer noise / omega^4 below it)', 'Hz',
                 0.005, 0.5),
     'high_cut': (None, 'highest encounter frequency integrated', 'Hz', 0.2, 2.5),
+    'height_sigma_max_lag': (None, "the heave autocorrelation is summed for wave_height_sigma up to this fraction "
+                             'of the record (Bendat & Piersol 8.2.2; fitted on Gaussian seas)', '', 0.1, 1.0),
     'heave_natural_frequency': (None, "craft's heave resonance sqrt(rho g A_wp / (m + A33)) (the plant's: "
                                 "49,985 N/m over 1,373 kg)", 'rad/s', 1.0, 100.0),
     'heave_damping_ratio': (None, 'damping ratio of the heave resonance B33 / (2 sqrt(rho g A_wp (m + A33)))', '',

@@ -16,9 +16,12 @@ Method (every update, over the last ``window`` s of valid samples):
 2. Spectra (scipy.signal.welch / csd, Hann, ``segment`` s segments, 50 % overlap) after
    anti-alias decimation to ``analysis_rate`` (scipy.signal.decimate). Heave displacement
    spectrum S_z = S_a / omega_e^4 / |H(omega_e)|^2 (double integration in the frequency domain,
-   between ``low_cut`` and ``high_cut``; H is the craft's heave response to the wave, a second
-   order system with ``heave_natural_frequency`` and ``heave_damping_ratio``: the craft's
-   "own response" a ship-as-a-wave-buoy method must undo). Hs = 4 sqrt(m0).
+   between ``low_cut`` and ``high_cut``; H is the craft's heave response to the wave, the "own
+   response" a ship-as-a-wave-buoy method must undo: ``heave_response``, a second-order system with
+   ``heave_natural_frequency`` and ``heave_damping_ratio`` whose numerator carries the share
+   ``heave_wave_inertia_ratio`` of its inertia and damping the sea itself supplies, as the plant's
+   relative-motion sea does. On the SI plant that share is 1.000, so H = 1: the craft heaves with
+   the surface and there is no resonance to undo). Hs = 4 sqrt(m0).
 3. Encounter peak frequency: Young's weighted integral omega_e = int omega S^4 / int S^4
    (Young 1995, Ocean Eng. 22(7): far less variable than the arg max of a raw periodogram).
 4. Apparent direction as a pitch-roll buoy (Longuet-Higgins et al. 1963): the quadrature
@@ -39,10 +42,15 @@ Method (every update, over the last ``window`` s of valid samples):
      centre of lateral resistance z_h below G and rolls the craft. Transverse slope read =
      G_r(omega, omega_e) x the wave's: 0.94 in a bow sea of Tp 9 s at 5 m/s; beam-on the roll
      resonance alone;
-   - pitch (``pitch_response``, ``munk_coefficient``): the Munk moment -(A_11 - A_33) u w of a hull
-     at surge speed u whose body heave velocity w is -d zeta / dt at the fixed point (a craft
-     riding the surface), so theta = H_p (dzeta/dx + mu d zeta / dt), mu = (A_11 - A_33) u / C_55:
-     longitudinal slope read 1.13 x in a bow sea of Tp 9 s, 0.87 x in a quartering one.
+   - pitch (``pitch_response``, ``munk_coefficient``): the pitch resonance, whose numerator carries the
+     added and Froude-Krylov pitch inertia ``craft_pitch_wave_inertia`` the sea supplies on the slope
+     (0.99 of the slope at 2 rad/s on the SI plant), and the Munk moment -(A_11 - A_33) u w of a hull at
+     surge speed u whose body heave velocity w is -d zeta / dt at the fixed point (a craft riding the
+     surface), theta = H_p (dzeta/dx + mu d zeta / dt), mu = ``craft_munk_mass`` u / C_55. The SI
+     plant's Munk moment acts on the heave relative to the water, which a craft riding the surface
+     does not meet, so ``craft_munk_mass`` is 0 (on eq. 48's plant, whose Munk moment acted on the
+     absolute heave, the longitudinal slope read 1.13 x in a bow sea of Tp 9 s, 0.87 x in a quartering
+     one).
    Both are undone bin by bin over the peak, in the frame of the craft's mean heading, on the
    Doppler branch the direction picks (three passes of the fixed point). Measured on the plant
    before its diffraction terms (docs/sea_state_estimator.md "Bow seas of Tp 9 s"): the craft's
@@ -106,6 +114,12 @@ Method (every update, over the last ``window`` s of valid samples):
    spectral path's, status ``pulse``) when the spectral Hs is below the pulse model's; the
    craft constants are SeaEstimatorParams' ``craft_*`` and ``pulse_lever``.
 
+9. Uncertainties (in /diagnostics): Hs's from the heave record's own autocorrelation, the variance of a
+   Gaussian record's mean square (``height_degrees_of_freedom``: a Welch spectrum cannot see the slow envelope
+   a craft riding with the wave groups meets); Tp's from the spectrum's resolution and the jackknife of the
+   encounter peak over the Welch segments (``peak_jackknife_sigma``), both through the Doppler slope; the
+   direction's from the spreading over the Welch degrees of freedom (Hann noise bandwidth 1.5 bins).
+
 Nothing is published that the data cannot support: no estimate before ``min_window`` s of
 valid samples, no period / direction in seas below ``calm_height``, no phase unless as above,
 and nothing after the input stops for ``hold_time`` (stale). Bad input is counted under its
@@ -138,6 +152,7 @@ def _signal():
 
 GRAVITY = 9.81                      # m/s^2 (pwc_msgs_py.encounter.GRAVITY)
 TWO_PI = 2.0 * math.pi
+HANN_ENBW_BINS = 1.5                # equivalent noise bandwidth of the Hann window [bins of 1 / segment] (Harris 1978)
 
 
 def decimation_filter(q: int) -> np.ndarray:
@@ -164,6 +179,11 @@ class SeaEstimatorParams:
     analysis_rate: float = 5.0           # analysis_rate: decimated sample rate of the analysis [Hz], [1, 50]
     low_cut: float = 0.04                # low_cut: lowest encounter frequency integrated [Hz], [0.005, 0.5]
     high_cut: float = 1.0                # high_cut: highest encounter frequency integrated [Hz], [0.2, 2.5]
+    height_sigma_max_lag: float = 0.5    # height_sigma_max_lag: the heave autocorrelation summed for Hs's sigma up to
+    #                                      this fraction of the record [-], [0.1, 1] (height_degrees_of_freedom; a fit:
+    #                                      of 0.25, 0.5 and 1 the one whose median |Hs error| / sigma on a perfect buoy
+    #                                      in Gaussian seas is centred on an honest sigma's 0.674: 0.40-1.09 over 15
+    #                                      seas, 30 seeds each; docs/sea_state_estimator.md "What the estimator says")
     heave_natural_frequency: float = 6.033  # heave_natural_frequency: craft heave resonance [rad/s], [1, 100]:
     #                                      sqrt(rho g A_wp / (m + A_33)) = sqrt(49,985 N/m / 1,373.3 kg), the SI plant
     heave_damping_ratio: float = 0.2206  # heave_damping_ratio: of the heave resonance [-], [0, 2]: B_33 / (2 sqrt(
@@ -278,6 +298,31 @@ def heave_response(omega, natural_frequency: float, damping_ratio: float, wave_i
     return (1.0 + wave_inertia_ratio * (d - x * x)) / (1.0 - x * x + d)
 
 
+def height_degrees_of_freedom(z, max_lag_fraction: float = 0.5) -> float:
+    """nu of the chi-square that the mean square of the record ``z`` follows [-]: 2 m0^2 / Var(m0 estimate).
+
+    For a Gaussian record of N samples, Var(m0 estimate) / m0^2 = (2 / N) sum_{|k| < N} (1 - |k| / N) rho_k^2
+    (Bendat & Piersol 2010, Random Data, 4th ed., sec. 8.2.2, the mean-square estimate), rho_k its
+    autocorrelation. The biased sample autocovariance c_k = (1 - |k| / N) R_k estimates it, so
+    (1 - |k| / N) rho_k^2 = (c_k / c_0)^2 / (1 - |k| / N), summed up to ``max_lag_fraction`` of the record.
+    This sees what a Welch spectrum cannot: a craft riding with the wave groups meets an envelope that
+    changes over longer than a Welch segment, so its encounter spectrum is narrower than the segment
+    resolves, and the record holds fewer independent samples of the sea than that spectrum's width says."""
+    x = np.asarray(z, dtype=float)
+    x = x - np.mean(x)
+    n = len(x)
+    if n < 4:
+        return 1.0
+    m = max(2, min(n, int(max_lag_fraction * n)))
+    spec = np.fft.rfft(x, 2 * n)                              # zero-padded: the linear, not circular, lags
+    c = np.fft.irfft(spec * np.conj(spec), 2 * n)[:m] / n    # biased autocovariance, lags 0 .. m - 1
+    if not c[0] > 0.0:
+        return 1.0
+    k = np.arange(1, m)
+    s = 1.0 + 2.0 * float(np.sum((c[1:] / c[0]) ** 2 / (1.0 - k / n)))
+    return float(n / s)
+
+
 def young_peak(x, s, q: int = 4) -> float:
     """Young's (1995) weighted-integral peak: int x S^q dx / int S^q dx."""
     x = np.asarray(x, dtype=float)
@@ -286,6 +331,23 @@ def young_peak(x, s, q: int = 4) -> float:
     if not den > 0.0:
         return float(x[int(np.argmax(s))]) if len(x) else math.nan
     return float(np.trapezoid(w * x, x) / den)
+
+
+def peak_jackknife_sigma(x, segment_spectra, q: int = 4) -> float:
+    """Jackknife standard error of Young's peak (young_peak) over the Welch segments [the unit of x].
+
+    ``segment_spectra``: (n_seg, len(x)), each segment's periodogram (their mean is the Welch spectrum).
+    The n leave-one-segment-out means give peaks p_i; the variance is (n - 1) / n sum (p_i - mean p)^2
+    (Thomson & Chave 1991, "Jackknifed error estimates for spectra, coherences, and transfer functions", in
+    Advances in Spectrum Analysis and Array Processing, ch. 2). Unlike the resolution term it sees the sea
+    sample's own scatter: a short record of a real sea moves its peak by more than a bin. 0 with one segment."""
+    sx = np.asarray(segment_spectra, dtype=float)
+    n = sx.shape[0] if sx.ndim == 2 else 0
+    if n < 2:
+        return 0.0
+    total = np.sum(sx, axis=0)
+    peaks = np.array([young_peak(x, (total - sx[i]) / (n - 1), q) for i in range(n)])
+    return float(math.sqrt((n - 1) / n * np.sum((peaks - np.mean(peaks)) ** 2)))
 
 
 def doppler_roots(omega_e: float, u_along: float, g: float = GRAVITY) -> List[tuple]:
@@ -652,13 +714,20 @@ class SeaStateEstimator:
         # Hs = 4 sigma of the band-limited heave (over the untapered 80 % of the window): the
         # Welch band would cut the Hann leakage of long encounter periods below low_cut
         n = len(z)
-        m0 = float(np.var(z[n // 10: n - n // 10]))
+        z_mid = z[n // 10: n - n // 10]
+        m0 = float(np.var(z_mid))
         hs = 4.0 * math.sqrt(max(m0, 0.0))
         n_seg = max(1, (len(t) - nper) // (nper - nper // 2) + 1)
         dof_bin = 2.0 * n_seg * (1.0 if n_seg == 1 else 0.9)             # Hann, 50 % overlap
-        dof = dof_bin * float(np.sum(s_z) ** 2 / max(np.sum(s_z ** 2), 1e-300)) / 4.0   # nfft = 4 nperseg
+        # independent resolution cells in the band: its equivalent bandwidth (sum S)^2 / sum S^2 in bins of
+        # 1 / (4 segment) (nfft = 4 nperseg), over the Hann window's equivalent noise bandwidth of 1.5 / segment
+        # (Harris 1978, Proc. IEEE 66(1), table 1), i.e. 6 bins; dof = 2 T B_eff as for a Gaussian record
+        dof = dof_bin * float(np.sum(s_z) ** 2 / max(np.sum(s_z ** 2), 1e-300)) / (4.0 * HANN_ENBW_BINS)
         est.wave_height = hs
-        est.wave_height_sigma = hs * 0.5 * math.sqrt(2.0 / max(dof, 1.0))
+        # Hs = 4 sqrt(m0): its relative sigma is half m0's, sqrt(2 / nu) (the record's own autocorrelation, not the
+        # Welch cells above: those cannot see an envelope slower than a segment, height_degrees_of_freedom)
+        est.wave_height_sigma = hs * 0.5 * math.sqrt(2.0 / max(height_degrees_of_freedom(z_mid,
+                                                                                          p.height_sigma_max_lag), 1.0))
         m0 = float(np.trapezoid(s_z, fb))
         m1 = float(np.trapezoid(s_z * we, fb))
         m2 = float(np.trapezoid(s_z * we * we, fb))
@@ -763,10 +832,13 @@ class SeaStateEstimator:
         # the peak there)
         tp = TWO_PI / best.omega
         est.wave_period = tp
-        # uncertainty: the encounter bin width through the Doppler slope, over sqrt(dof)
+        # uncertainty, both through the Doppler slope: the encounter bin width over sqrt(dof), and the jackknife
+        # of the encounter peak over the Welch segments (the sea sample's own scatter), in quadrature
         dwe = TWO_PI * 4.0 * (f[1] - f[0]) if len(f) > 1 else we_p          # resolution 1 / segment
-        slope = abs(1.0 - 2.0 * best.omega * u_al / p.g)
-        est.wave_period_sigma = tp * (dwe / max(slope, 0.2)) / best.omega / math.sqrt(max(dof, 1.0)) * 2.0
+        slope = max(abs(1.0 - 2.0 * best.omega * u_al / p.g), 0.2)
+        _, _, seg = signal.spectrogram(z, **kw, scaling='density', mode='psd')   # (n_f, n_seg), Welch's segments
+        we_jack = peak_jackknife_sigma(we, seg[band].T)
+        est.wave_period_sigma = tp / best.omega * math.hypot(2.0 * dwe / math.sqrt(max(dof, 1.0)), we_jack) / slope
         est.wave_direction = best.direction
         est.wave_direction_sigma = (est.spreading or 0.0) / math.sqrt(max(dof / 2.0, 1.0))
         self._track_phase(t, a_up, fs, self._fundamental(fb, s_z), est)

@@ -93,8 +93,7 @@ class SimulatedCraft:
         craft = dataclasses.replace(CraftParameters(),
                                     capsize_roll=math.radians(values['capsize_roll_deg']),
                                     nozzle_depth=values['nozzle_depth'],
-                                    heave_pitch_added_mass=HeavePitchAddedMass(
-                                        values.get('heave_pitch_added_mass', 'strip_theory')))
+                                    heave_pitch_added_mass=HeavePitchAddedMass(values['heave_pitch_added_mass']))
         act = ActuatorParameters(steer_limit=math.radians(values['steer_limit_deg']),
                                  steer_rate=math.radians(values['steer_rate_deg']),
                                  throttle_time_constant=values['throttle_time_constant'])
