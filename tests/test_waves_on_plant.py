@@ -82,7 +82,8 @@ def test_free_floating_craft_drifts_no_faster_than_second_order_drift(heading_de
     water particles; their mean (Lagrangian) drift is the Stokes drift, 0.05 m/s here, and the
     reflected-wave drift force of so short a body is of higher order still. The model has no
     second-order force; what drift it shows comes from second-order coupling of the rigid-body
-    motion, measured 0.08 m/s (head) and 0.04 m/s (beam). Bound: 3 x the Stokes drift.
+    motion, measured 0.057 m/s (head) and 0.033 m/s (beam) on the SI plant (0.08 and 0.04 on eq. 48's).
+    Bound: 3 x the Stokes drift.
     With the heave force along body z it was 1.9 m/s head-on (0.17 m/s beam-on); with the
     frame fixed but damping against still water, 0.35-0.48 m/s head-on, into the waves."""
     assert stokes_drift(1.2, 6.0) == pytest.approx(0.050, abs=0.005)
