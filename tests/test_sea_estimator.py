@@ -14,7 +14,7 @@ from pwc_msgs_py.frames import quaternion_from_euler, wrap_angle
 
 from pwc_autopilot_ros.sea.estimator import (SeaEstimatorParams, SeaStateEstimator, doppler_roots,
                                              heave_response, height_degrees_of_freedom, map_to_true_frequency,
-                                             munk_coefficient, peak_jackknife_sigma, young_peak,
+                                             munk_coefficient, peak_jackknife_sigma, welch_kwargs, young_peak,
                                              pitch_response, roll_response)
 
 G = 9.81
@@ -150,10 +150,13 @@ def test_period_sigma_s_jackknife_gives_the_peak_s_scatter_over_records(encounte
     factor 0.6-1.6 (the period's sigma then says how far a short record of a real sea moves its peak)."""
     from scipy import signal
     fs, n, nper = 5.0, 500, 200
-    kw = dict(fs=fs, nperseg=nper, noverlap=nper // 2, nfft=4 * nper, window='hann', detrend='linear')
+    kw = welch_kwargs(fs, nper)
     peaks, sigmas = [], []
     for x in gaussian_records(encounter_period, bandwidth, n, fs, seed=3):
         fs_, _, seg = signal.spectrogram(x, **kw, scaling='density', mode='psd')
+        # the estimator's segments are Welch's: their mean is signal.welch with the same set-up
+        welch = signal.welch(x, **kw)[1]
+        assert np.allclose(seg.mean(axis=1), welch, rtol=1e-9, atol=1e-12 * np.max(welch))
         band = (fs_ >= 0.04) & (fs_ <= 1.0)
         w = 2.0 * math.pi * fs_[band]
         peaks.append(young_peak(w, seg[band].mean(axis=1)))

@@ -183,7 +183,9 @@ class SeaEstimatorParams:
     #                                      this fraction of the record [-], [0.1, 1] (height_degrees_of_freedom; a fit:
     #                                      of 0.25, 0.5 and 1 the one whose median |Hs error| / sigma on a perfect buoy
     #                                      in Gaussian seas is centred on an honest sigma's 0.674: 0.40-1.09 over 15
-    #                                      seas, 30 seeds each; docs/sea_state_estimator.md "What the estimator says")
+    #                                      seas, 30 seeds each (the cut trades the noise floor of the squared sample
+    #                                      autocorrelations against the correlation beyond it; docs/
+    #                                      sea_state_estimator.md "What the estimator says of its own uncertainty")
     heave_natural_frequency: float = 6.033  # heave_natural_frequency: craft heave resonance [rad/s], [1, 100]:
     #                                      sqrt(rho g A_wp / (m + A_33)) = sqrt(49,985 N/m / 1,373.3 kg), the SI plant
     heave_damping_ratio: float = 0.2206  # heave_damping_ratio: of the heave resonance [-], [0, 2]: B_33 / (2 sqrt(
@@ -307,7 +309,10 @@ def height_degrees_of_freedom(z, max_lag_fraction: float = 0.5) -> float:
     (1 - |k| / N) rho_k^2 = (c_k / c_0)^2 / (1 - |k| / N), summed up to ``max_lag_fraction`` of the record.
     This sees what a Welch spectrum cannot: a craft riding with the wave groups meets an envelope that
     changes over longer than a Welch segment, so its encounter spectrum is narrower than the segment
-    resolves, and the record holds fewer independent samples of the sea than that spectrum's width says."""
+    resolves, and the record holds fewer independent samples of the sea than that spectrum's width says.
+    Biased both ways, which the fitted cut trades: each squared sample autocorrelation carries a noise floor
+    of about 1 / N (nu too small for broad records: white noise of N = 400 reads about 200), and correlation
+    beyond the cut is lost (nu too large for records correlated longer)."""
     x = np.asarray(z, dtype=float)
     x = x - np.mean(x)
     n = len(x)
@@ -331,6 +336,12 @@ def young_peak(x, s, q: int = 4) -> float:
     if not den > 0.0:
         return float(x[int(np.argmax(s))]) if len(x) else math.nan
     return float(np.trapezoid(w * x, x) / den)
+
+
+def welch_kwargs(fs: float, nperseg: int) -> dict:
+    """The estimator's Welch / CSD / spectrogram set-up (module docstring, 2): Hann segments of ``nperseg``
+    samples at ``fs`` [Hz], half overlapping, zero-padded to 4 nperseg, linear detrend."""
+    return dict(fs=fs, nperseg=nperseg, noverlap=nperseg // 2, nfft=4 * nperseg, window='hann', detrend='linear')
 
 
 def peak_jackknife_sigma(x, segment_spectra, q: int = 4) -> float:
@@ -697,7 +708,7 @@ class SeaStateEstimator:
         est = SeaEstimate(now)
         z = self._heave(a_up, fs)
         nper = int(min(p.segment * fs, len(t)))
-        kw = dict(fs=fs, nperseg=nper, noverlap=nper // 2, nfft=4 * nper, window='hann', detrend='linear')
+        kw = welch_kwargs(fs, nper)
         f, s_zz = signal.welch(z, **kw)
         _, c_ze_all = signal.csd(z, s_e, **kw)
         _, c_zn_all = signal.csd(z, s_n, **kw)
